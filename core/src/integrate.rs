@@ -1,0 +1,118 @@
+//! The one integrator every frontend uses: the modified velocity Verlet of Groot &
+//! Warren (1997) with predictor weight `lambda`:
+//!
+//! ```text
+//! r(t+dt)  = r(t) + dt v(t) + dt^2/2 a(t)
+//! v~       = v(t) + lambda dt a(t)                  velocity the forces see
+//! a(t+dt)  = F(r(t+dt), v~) / m                     density, pair forces, noise, bonds, body
+//! v(t+dt)  = v(t) + dt/2 (a(t) + a(t+dt))
+//! ```
+//!
+//! `lambda = 1/2` is velocity Verlet with the velocity-dependent forces evaluated at
+//! the half-step velocity. The noise of step `n` is keyed by `n` (the step being
+//! computed), time is `t = step * dt` with an integer step counter. The new state
+//! is computed into the spare buffers and swapped in only when every check passed,
+//! so a failed step leaves the last good state in place.
+
+use crate::cells::wrap_coord;
+use crate::error::{Quantity, StepError};
+use crate::math;
+use crate::sdpd::{self, State, Work};
+use crate::sim::Sim;
+
+impl Sim<'_> {
+    /// Advance one time step.
+    pub fn step(&mut self) -> Result<(), StepError> {
+        let next = self.step + 1;
+        let cfg = *self.params.config();
+        let inv_m = *self.params.inv_mass();
+        let (dt, lam) = (cfg.dt, cfg.lambda);
+        let half_dt2 = 0.5 * dt * dt;
+        let dim = cfg.dim as usize;
+        let n = self.n;
+        let s = &mut self.s;
+        for i in 0..n {
+            let a = s.force[i] * inv_m[s.kind[i] as usize];
+            let mut x = s.pos[i] + s.vel[i] * dt + a * half_dt2;
+            for ax in 0..dim {
+                if !x[ax].is_finite() {
+                    return Err(StepError::NonFinite {
+                        step: next,
+                        particle: s.id[i],
+                        quantity: Quantity::Position,
+                    });
+                }
+                x[ax] = wrap_coord(x[ax], cfg.box_len[ax]);
+            }
+            s.pos_next[i] = x;
+            s.vel_next[i] = s.vel[i] + a * (lam * dt);
+        }
+        let st = State {
+            id: &s.id[..n],
+            kind: &s.kind[..n],
+            pos: &s.pos_next[..n],
+            vel: &s.vel_next[..n],
+            bonds: &s.bonds[..self.nb],
+        };
+        let mut w = Work {
+            force: s.force_next,
+            dens: s.dens,
+            inv_d: s.inv_d,
+            pterm: s.pterm,
+            cell_of: s.cell_of,
+            order: s.order,
+            cell_start: s.cell_start,
+        };
+        let res = sdpd::forces(&self.params, &self.grid, st, &mut w, next);
+        let res = res.and_then(|()| {
+            let limit = 10.0 * cfg.eos.sound_speed();
+            let limit2 = limit * limit;
+            let s = &mut self.s;
+            for i in 0..n {
+                let h = 0.5 * dt * inv_m[s.kind[i] as usize];
+                let v = s.vel[i] + (s.force[i] + s.force_next[i]) * h;
+                let v2 = v.norm_squared();
+                if !v2.is_finite() {
+                    return Err(StepError::NonFinite {
+                        step: next,
+                        particle: s.id[i],
+                        quantity: Quantity::Velocity,
+                    });
+                }
+                if v2 > limit2 {
+                    return Err(StepError::TooFast {
+                        step: next,
+                        particle: s.id[i],
+                        speed: math::sqrt(v2) as f64,
+                        limit: limit as f64,
+                    });
+                }
+                s.vel_next[i] = v;
+            }
+            Ok(())
+        });
+        match res {
+            Ok(()) => {
+                let s = &mut self.s;
+                core::mem::swap(&mut s.pos, &mut s.pos_next);
+                core::mem::swap(&mut s.vel, &mut s.vel_next);
+                core::mem::swap(&mut s.force, &mut s.force_next);
+                self.step = next;
+                Ok(())
+            }
+            Err(e) => {
+                // Densities and cells were overwritten by the failed attempt.
+                let _ = self.refresh_density();
+                Err(e)
+            }
+        }
+    }
+
+    /// Advance `steps` steps, stopping at the first failure.
+    pub fn run(&mut self, steps: u64) -> Result<(), StepError> {
+        for _ in 0..steps {
+            self.step()?;
+        }
+        Ok(())
+    }
+}

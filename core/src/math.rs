@@ -1,0 +1,162 @@
+//! The maths shim: the only place in the crate that calls `libm` or `micromath`.
+//!
+//! Every other module calls `math::sqrt(x)` and friends by path. Square roots are
+//! always `libm` (correctly rounded, identical on every target); the transcendental
+//! functions come from `libm` by default and from `micromath` with the `micromath`
+//! feature (f32 only, approximate). `min`, `max` and `clamp` are written out so that
+//! signed zeros and NaN are handled the same on every target.
+
+use crate::Real;
+
+/// pi in the working precision.
+#[cfg(not(feature = "f32"))]
+pub const PI: Real = core::f64::consts::PI;
+/// pi in the working precision.
+#[cfg(feature = "f32")]
+pub const PI: Real = core::f32::consts::PI;
+
+/// Relative accuracy of the transcendental functions of this build (`ln`, `exp`,
+/// `sin`, `cos`, `pow`): tests use it to set their tolerances.
+#[cfg(not(feature = "f32"))]
+pub const ACCURACY: Real = 1e-14;
+/// Relative accuracy of the transcendental functions of this build.
+#[cfg(all(feature = "f32", not(feature = "micromath")))]
+pub const ACCURACY: Real = 1e-6;
+/// Relative accuracy of the transcendental functions of this build.
+#[cfg(feature = "micromath")]
+pub const ACCURACY: Real = 5e-3;
+
+/// Square root (correctly rounded on every target).
+///
+/// ```
+/// assert_eq!(sdpd::math::sqrt(16.0), 4.0);
+/// ```
+#[inline(always)]
+pub fn sqrt(x: Real) -> Real {
+    #[cfg(not(feature = "f32"))]
+    {
+        libm::sqrt(x)
+    }
+    #[cfg(feature = "f32")]
+    {
+        libm::sqrtf(x)
+    }
+}
+
+/// Largest integer value not greater than `x`.
+#[inline(always)]
+pub fn floor(x: Real) -> Real {
+    #[cfg(not(feature = "f32"))]
+    {
+        libm::floor(x)
+    }
+    #[cfg(feature = "f32")]
+    {
+        libm::floorf(x)
+    }
+}
+
+macro_rules! transcendental {
+    ($(#[$doc:meta])* $name:ident, $f64:ident, $f32:ident, $mm:ident) => {
+        $(#[$doc])*
+        #[inline(always)]
+        pub fn $name(x: Real) -> Real {
+            #[cfg(not(feature = "f32"))]
+            {
+                libm::$f64(x)
+            }
+            #[cfg(all(feature = "f32", not(feature = "micromath")))]
+            {
+                libm::$f32(x)
+            }
+            #[cfg(feature = "micromath")]
+            {
+                micromath::F32(x).$mm().0
+            }
+        }
+    };
+}
+
+transcendental!(
+    /// Natural logarithm.
+    ln, log, logf, ln
+);
+transcendental!(
+    /// Exponential.
+    exp, exp, expf, exp
+);
+transcendental!(
+    /// Sine (radians).
+    sin, sin, sinf, sin
+);
+transcendental!(
+    /// Cosine (radians).
+    cos, cos, cosf, cos
+);
+
+/// `x^y` for `x > 0`.
+#[inline(always)]
+pub fn pow(x: Real, y: Real) -> Real {
+    #[cfg(not(feature = "f32"))]
+    {
+        libm::pow(x, y)
+    }
+    #[cfg(all(feature = "f32", not(feature = "micromath")))]
+    {
+        libm::powf(x, y)
+    }
+    #[cfg(feature = "micromath")]
+    {
+        micromath::F32(x).powf(micromath::F32(y)).0
+    }
+}
+
+/// The larger of `a` and `b`; `b` when they compare equal or either is NaN.
+#[inline(always)]
+pub fn max(a: Real, b: Real) -> Real {
+    if a > b { a } else { b }
+}
+
+/// The smaller of `a` and `b`; `b` when they compare equal or either is NaN.
+#[inline(always)]
+pub fn min(a: Real, b: Real) -> Real {
+    if a < b { a } else { b }
+}
+
+/// Absolute value (clears the sign bit).
+#[inline(always)]
+pub fn abs(x: Real) -> Real {
+    if x < 0.0 { -x } else { x }
+}
+
+/// Round to the nearest integer, halves away from zero.
+#[inline(always)]
+pub fn round(x: Real) -> Real {
+    #[cfg(not(feature = "f32"))]
+    {
+        libm::round(x)
+    }
+    #[cfg(feature = "f32")]
+    {
+        libm::roundf(x)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shim_values() {
+        assert_eq!(sqrt(2.25), 1.5);
+        assert_eq!(floor(-0.5), -1.0);
+        let tol = 10.0 * max(ACCURACY, 1e-6);
+        assert!(abs(ln(exp(1.5)) - 1.5) < tol);
+        assert!(abs(sin(PI / 2.0) - 1.0) < tol);
+        assert!(abs(cos(PI) + 1.0) < tol);
+        assert!(abs(pow(2.0, 10.0) - 1024.0) < 1024.0 * tol);
+        assert_eq!(max(-0.0, 0.0).to_bits(), (0.0 as Real).to_bits());
+        assert_eq!(min(1.0, 2.0), 1.0);
+        assert_eq!(round(2.5), 3.0);
+    }
+}

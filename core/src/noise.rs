@@ -1,0 +1,217 @@
+//! Thermal noise: the four variants of the model, and the counter-based random
+//! stream they draw from.
+//!
+//! Per pair and step a random impulse `+X` goes to the lower id and `-X` to the
+//! higher. Its covariance per unit time is `alpha I + beta e e^T` (frame of the unit
+//! separation `e`), sampled exactly from a `D`-vector `g` of iid normals as
+//! `sqrt(alpha) g + (sqrt(alpha + beta) - sqrt(alpha)) (g.e) e`. The friction that
+//! each variant pairs with the noise is applied in [`crate::sdpd`].
+//!
+//! | variant | friction | `(alpha, alpha+beta)` / `(2 kT gamma)` | FDT |
+//! |---|---|---|---|
+//! | `paper` | `-gamma v` | 3D `(1, 4/3)`, 2D `(1, 1)` | 2D only (3D: `T -> 10/9 T_set`) |
+//! | `full` | `-gamma v` | `(1, 1)` | yes |
+//! | `espanol-revenga` | `-gamma_ER (v + e(e.v))` | `(1, 2)` with `gamma_ER` | yes |
+//! | `central` | `-b e(e.v)` | `(0, 1)` with `b` | yes, conserves angular momentum |
+//!
+//! The stream for a pair is an `XorShiftRng` seeded by a splitmix64 hash of
+//! `(seed, step, min(id_i, id_j), max(id_i, id_j))`, so the numbers do not depend on
+//! the order pairs are visited in, nor on thread count or cell order. At `kT = 0`
+//! no number is drawn.
+
+use crate::{Real, Vec3, math};
+use rand_core::{Rng, SeedableRng};
+use rand_xorshift::XorShiftRng;
+
+/// The thermal-noise scheme.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NoiseVariant {
+    /// The paper's Eq. 4-5 taken literally: traceless symmetric `dW`, Morris friction.
+    /// Breaks the FDT in 3D.
+    Paper,
+    /// Morris friction with the full `dW` matrix: `D` iid normals along `e` and across.
+    Full,
+    /// Español & Revenga (2003) with zero bulk viscosity, as LAMMPS'
+    /// `sdpd/taitwater/isothermal`.
+    EspanolRevenga,
+    /// Central friction and one normal per pair along `e` (Hu-Adams style, Mirheo).
+    Central,
+}
+
+impl NoiseVariant {
+    /// Every variant.
+    pub const ALL: [NoiseVariant; 4] = [
+        NoiseVariant::Paper,
+        NoiseVariant::Full,
+        NoiseVariant::EspanolRevenga,
+        NoiseVariant::Central,
+    ];
+
+    /// Name used in scene files.
+    pub const fn name(self) -> &'static str {
+        match self {
+            NoiseVariant::Paper => "paper",
+            NoiseVariant::Full => "full",
+            NoiseVariant::EspanolRevenga => "espanol-revenga",
+            NoiseVariant::Central => "central",
+        }
+    }
+
+    /// Parse a name written by [`NoiseVariant::name`].
+    pub fn from_name(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == s)
+    }
+
+    /// Whether the variant satisfies the fluctuation-dissipation theorem in `dim`.
+    pub const fn fdt_exact(self, dim: u8) -> bool {
+        !matches!(self, NoiseVariant::Paper) || dim == 2
+    }
+
+    /// `(alpha, alpha + beta)` of the impulse covariance in units of its variant's
+    /// `2 kT gamma dt` (see the module table).
+    pub const fn covariance_shape(self, dim: u8) -> (Real, Real) {
+        match self {
+            NoiseVariant::Paper if dim == 3 => (1.0, 4.0 / 3.0),
+            NoiseVariant::Paper | NoiseVariant::Full => (1.0, 1.0),
+            NoiseVariant::EspanolRevenga => (1.0, 2.0),
+            NoiseVariant::Central => (0.0, 1.0),
+        }
+    }
+}
+
+/// How standard normal deviates are made from uniform bits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NormalMethod {
+    /// Box-Muller: exact normals, one `ln`, `sqrt`, `sin`, `cos` per two deviates.
+    BoxMuller,
+    /// Uniform on `[-sqrt 3, sqrt 3]`: mean 0 and variance 1 but not Gaussian; cheap.
+    /// Adequate for DPD-type thermostats whose per-step increments add up.
+    Uniform,
+}
+
+impl NormalMethod {
+    /// Every method.
+    pub const ALL: [NormalMethod; 2] = [NormalMethod::BoxMuller, NormalMethod::Uniform];
+
+    /// Name used in scene files.
+    pub const fn name(self) -> &'static str {
+        match self {
+            NormalMethod::BoxMuller => "box-muller",
+            NormalMethod::Uniform => "uniform",
+        }
+    }
+
+    /// Parse a name written by [`NormalMethod::name`].
+    pub fn from_name(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == s)
+    }
+}
+
+/// splitmix64 finaliser (Steele, Lea & Flood 2014).
+#[inline(always)]
+pub const fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Stream-domain tags: pair noise, lattice jitter, Maxwell velocities.
+pub(crate) const TAG_PAIR: u64 = 0;
+pub(crate) const TAG_JITTER: u64 = 1;
+pub(crate) const TAG_MAXWELL: u64 = 2;
+
+/// A counter-based random stream keyed by `(seed, tag, step, a, b)`.
+#[derive(Clone, Debug)]
+pub struct Stream {
+    rng: XorShiftRng,
+    method: NormalMethod,
+    spare: Option<Real>,
+}
+
+impl Stream {
+    /// The stream of one key. For pair noise `a = min(id)`, `b = max(id)`.
+    ///
+    /// ```
+    /// use sdpd::noise::{NormalMethod, Stream};
+    /// let x = Stream::new(7, 0, 3, 1, 2, NormalMethod::BoxMuller).normal();
+    /// let y = Stream::new(7, 0, 3, 1, 2, NormalMethod::BoxMuller).normal();
+    /// assert_eq!(x, y);
+    /// ```
+    #[inline]
+    pub fn new(seed: u64, tag: u64, step: u64, a: u32, b: u32, method: NormalMethod) -> Self {
+        let k = splitmix64(seed ^ splitmix64(tag ^ splitmix64(step)));
+        let s0 = splitmix64(k ^ (((a as u64) << 32) | b as u64));
+        let s1 = splitmix64(s0);
+        let mut bytes = [0u8; 16];
+        bytes[..8].copy_from_slice(&s0.to_le_bytes());
+        bytes[8..].copy_from_slice(&s1.to_le_bytes());
+        Stream {
+            rng: XorShiftRng::from_seed(bytes),
+            method,
+            spare: None,
+        }
+    }
+
+    /// A uniform deviate in the open interval `(0, 1)`.
+    #[inline(always)]
+    pub fn uniform(&mut self) -> Real {
+        #[cfg(not(feature = "f32"))]
+        {
+            let hi = (self.rng.next_u32() >> 5) as u64; // 27 bits
+            let lo = (self.rng.next_u32() >> 6) as u64; // 26 bits
+            ((hi << 26 | lo) as Real + 0.5) * (1.0 / 9_007_199_254_740_992.0)
+        }
+        #[cfg(feature = "f32")]
+        {
+            ((self.rng.next_u32() >> 8) as Real + 0.5) * (1.0 / 16_777_216.0)
+        }
+    }
+
+    /// A deviate of mean 0 and variance 1 (a standard normal for Box-Muller).
+    #[inline(always)]
+    pub fn normal(&mut self) -> Real {
+        match self.method {
+            NormalMethod::Uniform => (2.0 * self.uniform() - 1.0) * SQRT3,
+            NormalMethod::BoxMuller => {
+                if let Some(z) = self.spare.take() {
+                    return z;
+                }
+                let r = math::sqrt(-2.0 * math::ln(self.uniform()));
+                let t = 2.0 * math::PI * self.uniform();
+                self.spare = Some(r * math::sin(t));
+                r * math::cos(t)
+            }
+        }
+    }
+
+    /// A vector of `dim` iid deviates (z = 0 in 2D).
+    #[inline(always)]
+    pub fn normal_vec(&mut self, dim: u8) -> Vec3 {
+        let x = self.normal();
+        let y = self.normal();
+        let z = if dim == 3 { self.normal() } else { 0.0 };
+        Vec3::new(x, y, z)
+    }
+}
+
+#[cfg(not(feature = "f32"))]
+const SQRT3: Real = 1.732_050_807_568_877_2;
+#[cfg(feature = "f32")]
+const SQRT3: Real = 1.732_050_8;
+
+/// Sample a vector of covariance `alpha I + beta e e^T` from iid deviates `g`:
+/// `sqrt(alpha) g + (sqrt(alpha + beta) - sqrt(alpha)) (g.e) e`, written with
+/// `sa = sqrt(alpha)` and `sab = sqrt(alpha + beta)` precomputed. `e` must be a unit
+/// vector.
+///
+/// ```
+/// use sdpd::{Vec3, noise::shaped};
+/// let e = Vec3::new(1.0, 0.0, 0.0);
+/// let v = shaped(&Vec3::new(1.0, 1.0, 0.0), &e, 1.0, 2.0);
+/// assert_eq!((v.x, v.y), (2.0, 1.0));
+/// ```
+#[inline(always)]
+pub fn shaped(g: &Vec3, e: &Vec3, sa: Real, sab: Real) -> Vec3 {
+    g * sa + e * ((sab - sa) * g.dot(e))
+}

@@ -1,0 +1,152 @@
+//! Observables, computed only when asked: kinetic energy, momentum and per-axis
+//! kinetic temperature; density statistics; bond stretch; chain shape.
+
+use crate::cells::min_image;
+use crate::sim::Sim;
+use crate::{Real, Vec3, math};
+
+/// Kinetic summary of the current state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Kinetic {
+    /// `sum m v^2 / 2`.
+    pub energy: Real,
+    /// `sum m v`.
+    pub momentum: Vec3,
+    /// Per-axis kinetic temperature `sum m (v_a - u_a)^2 / (N - 1)` (energy units),
+    /// `u` the centre-of-mass velocity; `N` in place of `N - 1` for one particle.
+    pub temperature: [Real; 3],
+    /// Total mass.
+    pub mass: Real,
+}
+
+impl Kinetic {
+    /// Mean of the per-axis temperatures over the `dim` axes.
+    pub fn mean_temperature(&self, dim: u8) -> Real {
+        let mut t = 0.0;
+        for a in 0..dim as usize {
+            t += self.temperature[a];
+        }
+        t / dim as Real
+    }
+}
+
+/// Kinetic energy, momentum and temperature.
+pub fn kinetic(sim: &Sim<'_>) -> Kinetic {
+    let mut p = Vec3::zeros();
+    let mut m = 0.0;
+    let mut e = 0.0;
+    for (i, v) in sim.velocities().iter().enumerate() {
+        let mi = sim.mass(i);
+        p += v * mi;
+        m += mi;
+        e += 0.5 * mi * v.norm_squared();
+    }
+    let u = if m > 0.0 { p / m } else { Vec3::zeros() };
+    let mut t = [0.0; 3];
+    for (i, v) in sim.velocities().iter().enumerate() {
+        let d = v - u;
+        let mi = sim.mass(i);
+        for a in 0..3 {
+            t[a] += mi * d[a] * d[a];
+        }
+    }
+    let n = sim.len();
+    let dof = if n > 1 { (n - 1) as Real } else { 1.0 };
+    for x in &mut t {
+        *x /= dof;
+    }
+    Kinetic {
+        energy: e,
+        momentum: p,
+        temperature: t,
+        mass: m,
+    }
+}
+
+/// Minimum, mean and maximum of the number density.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Spread {
+    /// Minimum.
+    pub min: Real,
+    /// Mean.
+    pub mean: Real,
+    /// Maximum.
+    pub max: Real,
+}
+
+/// Density statistics (zeros for an empty simulation).
+pub fn density(sim: &Sim<'_>) -> Spread {
+    let d = sim.densities();
+    if d.is_empty() {
+        return Spread {
+            min: 0.0,
+            mean: 0.0,
+            max: 0.0,
+        };
+    }
+    let (mut lo, mut hi, mut sum) = (d[0], d[0], 0.0);
+    for &x in d {
+        lo = math::min(lo, x);
+        hi = math::max(hi, x);
+        sum += x;
+    }
+    Spread {
+        min: lo,
+        mean: sum / d.len() as Real,
+        max: hi,
+    }
+}
+
+/// Largest `r / R0` of any bond (0 without bonds).
+pub fn max_stretch(sim: &Sim<'_>) -> Real {
+    sim.max_bond_length() / sim.params().config().fene.r0
+}
+
+/// Shape of one chain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChainShape {
+    /// Squared radius of gyration `(1/2N^2) sum_ij r_ij^2`.
+    pub rg2: Real,
+    /// Squared end-to-end distance `|r_N - r_1|^2`.
+    pub re2: Real,
+    /// Centre of mass of the chain unwrapped from its first bead (may lie outside
+    /// the box; add the box shift of the first bead to follow it across periods).
+    pub com: Vec3,
+}
+
+/// Visit the unwrapped bead positions of chain `c` in order: the first bead as
+/// stored, each next one at its bond's minimum-image offset.
+pub fn for_each_unwrapped(sim: &Sim<'_>, c: usize, mut f: impl FnMut(usize, Vec3)) {
+    let ch = sim.chains()[c];
+    let pos = sim.positions();
+    let len = sim.params().config().box_len;
+    let first = ch.first as usize;
+    let mut r = pos[first];
+    f(0, r);
+    for k in 1..ch.len as usize {
+        let i = first + k;
+        r += min_image(pos[i] - pos[i - 1], &len);
+        f(k, r);
+    }
+}
+
+/// `Rg^2`, `Re^2` and centre of mass of chain `c`.
+pub fn chain_shape(sim: &Sim<'_>, c: usize) -> ChainShape {
+    let n = sim.chains()[c].len as Real;
+    let origin = sim.positions()[sim.chains()[c].first as usize];
+    let mut sum = Vec3::zeros();
+    let mut sum2 = 0.0;
+    let mut last = Vec3::zeros();
+    for_each_unwrapped(sim, c, |_, r| {
+        let d = r - origin;
+        sum += d;
+        sum2 += d.norm_squared();
+        last = d;
+    });
+    let mean = sum / n;
+    ChainShape {
+        rg2: math::max(sum2 / n - mean.norm_squared(), 0.0),
+        re2: last.norm_squared(),
+        com: origin + mean,
+    }
+}

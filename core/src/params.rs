@@ -1,0 +1,306 @@
+//! Model parameters: a plain [`Config`] validated once into [`Params`], and the
+//! time-step limits of the model.
+
+use crate::eos::Eos;
+use crate::error::ParamError;
+use crate::fene::Fene;
+use crate::kernel::{Kernel, KernelKind};
+use crate::noise::{NoiseVariant, NormalMethod};
+use crate::{Real, Vec3, math};
+
+/// Most particle kinds a simulation can have (solvent, beads, and two spare).
+pub const MAX_KINDS: usize = 4;
+
+/// An external acceleration `g`; each particle feels the force `m g`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum BodyForce {
+    /// No body force (and no work spent on one).
+    None,
+    /// The same acceleration everywhere.
+    Constant(Vec3),
+    /// Reverse Poiseuille flow (paper Eq. 17): `+g x` for `y < Ly/2`, `-g x` above.
+    ReversePoiseuille {
+        /// Acceleration magnitude `g`.
+        g: Real,
+    },
+}
+
+/// Everything that defines the model, as plain data. Validate with [`Params::new`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Config {
+    /// Dimension, 2 or 3.
+    pub dim: u8,
+    /// Periodic box lengths (z ignored in 2D).
+    pub box_len: [Real; 3],
+    /// Lattice spacing `dx`, which sets the time-step limits.
+    pub dx: Real,
+    /// Kernel.
+    pub kernel: KernelKind,
+    /// Kernel support radius `h` (for the quintic, `3 h_s`).
+    pub support: Real,
+    /// Equation of state.
+    pub eos: Eos,
+    /// Shear viscosity `eta`.
+    pub eta: Real,
+    /// Thermal energy `kT`; 0 switches the noise off entirely.
+    pub kt: Real,
+    /// Noise scheme (also selects its friction).
+    pub noise: NoiseVariant,
+    /// Normal deviates.
+    pub normals: NormalMethod,
+    /// Body force.
+    pub body: BodyForce,
+    /// FENE bonds.
+    pub fene: Fene,
+    /// Number of particle kinds in use, `1..=MAX_KINDS`.
+    pub kinds: u8,
+    /// Mass of each kind (entries at and beyond `kinds` are ignored).
+    pub masses: [Real; MAX_KINDS],
+    /// Time step.
+    pub dt: Real,
+    /// Groot-Warren `lambda` of the velocity predictor, `0..=1` (0.5: velocity Verlet).
+    pub lambda: Real,
+    /// Seed of every random stream.
+    pub seed: u64,
+}
+
+impl Config {
+    /// The reduced-unit single-chain set of the model reference (dx = m = kT = rho0
+    /// = 1, `eta = 5`, `c = 10`, Lucy `h = 2.7`, `R0 = 1.4`, `k = 50 kT/R0^2`,
+    /// `dt = 0.025`) in a 3D box of `n` lattice sites per side.
+    pub fn reduced(n: u32) -> Self {
+        let gamma = 7.0;
+        let p0 = Eos::p0_for_sound_speed(1.0, 10.0, gamma);
+        let l = n as Real;
+        Config {
+            dim: 3,
+            box_len: [l, l, l],
+            dx: 1.0,
+            kernel: KernelKind::Lucy,
+            support: 2.7,
+            eos: Eos {
+                p0,
+                rho0: 1.0,
+                gamma,
+                b: -p0,
+            },
+            eta: 5.0,
+            kt: 1.0,
+            noise: NoiseVariant::EspanolRevenga,
+            normals: NormalMethod::BoxMuller,
+            body: BodyForce::None,
+            fene: Fene {
+                k: 50.0 / (1.4 * 1.4),
+                r0: 1.4,
+            },
+            kinds: 2,
+            masses: [1.0; MAX_KINDS],
+            dt: 0.025,
+            lambda: 0.5,
+            seed: 1,
+        }
+    }
+}
+
+/// Validated parameters with derived constants.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params {
+    cfg: Config,
+    kernel: Kernel,
+    inv_mass: [Real; MAX_KINDS],
+}
+
+fn check(
+    ok: bool,
+    field: &'static str,
+    value: Real,
+    allowed: &'static str,
+) -> Result<(), ParamError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(ParamError::range(field, value, allowed))
+    }
+}
+
+fn positive(field: &'static str, v: Real) -> Result<(), ParamError> {
+    check(v > 0.0 && v.is_finite(), field, v, "> 0 and finite")
+}
+
+fn non_negative(field: &'static str, v: Real) -> Result<(), ParamError> {
+    check(v >= 0.0 && v.is_finite(), field, v, ">= 0 and finite")
+}
+
+const BOX_FIELDS: [&str; 3] = ["box.x", "box.y", "box.z"];
+const MASS_FIELDS: [&str; MAX_KINDS] = ["mass[0]", "mass[1]", "mass[2]", "mass[3]"];
+
+impl Params {
+    /// Validate a configuration. Each error names the field, its value and the
+    /// allowed range.
+    ///
+    /// ```
+    /// use sdpd::{Config, Params, ParamError};
+    /// let mut c = Config::reduced(12);
+    /// assert!(Params::new(&c).is_ok());
+    /// c.eta = -1.0;
+    /// assert!(matches!(Params::new(&c), Err(ParamError::OutOfRange { field: "eta", .. })));
+    /// ```
+    pub fn new(cfg: &Config) -> Result<Self, ParamError> {
+        check(
+            cfg.dim == 2 || cfg.dim == 3,
+            "dim",
+            cfg.dim as Real,
+            "2 or 3",
+        )?;
+        positive("dx", cfg.dx)?;
+        positive("support", cfg.support)?;
+        for a in 0..cfg.dim as usize {
+            positive(BOX_FIELDS[a], cfg.box_len[a])?;
+            if cfg.box_len[a] < 3.0 * cfg.support {
+                return Err(ParamError::BoxTooSmall {
+                    axis: a as u8,
+                    length: cfg.box_len[a] as f64,
+                    support: cfg.support as f64,
+                });
+            }
+        }
+        positive("eos.p0", cfg.eos.p0)?;
+        positive("eos.rho0", cfg.eos.rho0)?;
+        check(
+            cfg.eos.gamma >= 1.0 && cfg.eos.gamma <= 16.0,
+            "eos.gamma",
+            cfg.eos.gamma,
+            "1 to 16",
+        )?;
+        check(cfg.eos.b.is_finite(), "eos.b", cfg.eos.b, "finite")?;
+        non_negative("eta", cfg.eta)?;
+        non_negative("kt", cfg.kt)?;
+        non_negative("fene.k", cfg.fene.k)?;
+        positive("fene.r0", cfg.fene.r0)?;
+        check(
+            cfg.kinds >= 1 && cfg.kinds as usize <= MAX_KINDS,
+            "kinds",
+            cfg.kinds as Real,
+            "1 to 4",
+        )?;
+        let mut inv_mass = [0.0; MAX_KINDS];
+        for k in 0..cfg.kinds as usize {
+            positive(MASS_FIELDS[k], cfg.masses[k])?;
+            inv_mass[k] = 1.0 / cfg.masses[k];
+        }
+        positive("dt", cfg.dt)?;
+        check(
+            cfg.lambda >= 0.0 && cfg.lambda <= 1.0,
+            "lambda",
+            cfg.lambda,
+            "0 to 1",
+        )?;
+        match cfg.body {
+            BodyForce::None => {}
+            BodyForce::Constant(g) => {
+                for (i, f) in ["body.gx", "body.gy", "body.gz"].into_iter().enumerate() {
+                    check(g[i].is_finite(), f, g[i], "finite")?;
+                }
+            }
+            BodyForce::ReversePoiseuille { g } => check(g.is_finite(), "body.g", g, "finite")?,
+        }
+        let mut cfg = *cfg;
+        if cfg.dim == 2 {
+            cfg.box_len[2] = 1.0;
+        }
+        let kernel = Kernel::new(cfg.kernel, cfg.support, cfg.dim);
+        Ok(Params {
+            cfg,
+            kernel,
+            inv_mass,
+        })
+    }
+
+    /// The validated configuration.
+    pub fn config(&self) -> &Config {
+        &self.cfg
+    }
+
+    /// The kernel.
+    pub fn kernel(&self) -> &Kernel {
+        &self.kernel
+    }
+
+    /// `1/m` of each kind.
+    pub fn inv_mass(&self) -> &[Real; MAX_KINDS] {
+        &self.inv_mass
+    }
+
+    /// The time-step limits at a largest particle speed `vmax` and a longest bond `rmax`.
+    pub fn limits(&self, vmax: Real, rmax: Real) -> Limits {
+        let c = &self.cfg;
+        let dx = c.dx;
+        let cs = c.eos.sound_speed();
+        let mut mmin = c.masses[0];
+        for k in 1..c.kinds as usize {
+            mmin = math::min(mmin, c.masses[k]);
+        }
+        let g = match c.body {
+            BodyForce::None => 0.0,
+            BodyForce::Constant(g) => g.norm(),
+            BodyForce::ReversePoiseuille { g } => math::abs(g),
+        };
+        let inf = Real::INFINITY;
+        let fene = if c.fene.k > 0.0 && rmax > 0.0 && rmax < c.fene.r0 {
+            0.1 * 2.0 * math::PI / math::sqrt(2.0 * c.fene.k_eff(rmax) / mmin)
+        } else if c.fene.k > 0.0 && rmax >= c.fene.r0 {
+            0.0
+        } else {
+            inf
+        };
+        Limits {
+            sound: 0.25 * dx / (cs + vmax),
+            viscous: if c.eta > 0.0 {
+                0.125 * dx * dx * c.eos.rho0 / c.eta
+            } else {
+                inf
+            },
+            body: if g > 0.0 {
+                0.25 * math::sqrt(dx / g)
+            } else {
+                inf
+            },
+            fene,
+        }
+    }
+}
+
+/// The stability limits of the time step (model reference, section 6).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limits {
+    /// `0.25 dx / (c + |v|max)`.
+    pub sound: Real,
+    /// `0.125 dx^2 rho0 / eta`.
+    pub viscous: Real,
+    /// `0.25 sqrt(dx / |g|)`.
+    pub body: Real,
+    /// `0.1 * 2 pi / sqrt(2 k_eff / m)`, `k_eff` at the longest bond.
+    pub fene: Real,
+}
+
+impl Limits {
+    /// Names of the limits, in the order of [`Limits::as_array`].
+    pub const NAMES: [&'static str; 4] = ["sound", "viscous", "body-force", "fene"];
+
+    /// The four limits in the order of [`Limits::NAMES`].
+    pub fn as_array(&self) -> [Real; 4] {
+        [self.sound, self.viscous, self.body, self.fene]
+    }
+
+    /// The smallest limit and its name.
+    pub fn binding(&self) -> (&'static str, Real) {
+        let a = self.as_array();
+        let mut k = 0;
+        for i in 1..4 {
+            if a[i] < a[k] {
+                k = i;
+            }
+        }
+        (Self::NAMES[k], a[k])
+    }
+}

@@ -1,0 +1,315 @@
+//! Built-in scenes: the default scene, the scenes of the paper, and small scenes for
+//! the browser. Every frontend (CLI, browser, Cortex-M) builds the same scene from
+//! these definitions; the CLI prints each as an editable scene file.
+
+use crate::Real;
+use crate::eos::Eos;
+use crate::fene::Fene;
+use crate::kernel::KernelKind;
+use crate::noise::{NoiseVariant, NormalMethod};
+use crate::params::{BodyForce, Config, MAX_KINDS};
+use crate::scene::{Lattice, Placement};
+
+/// Physical units of a scene (informational: the core is unit-agnostic).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Units {
+    /// SI: metres, kilograms, seconds.
+    Si,
+    /// Reduced: `dx = m = kT = rho0 = 1`.
+    Reduced,
+}
+
+impl Units {
+    /// Name used in scene files.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Units::Si => "si",
+            Units::Reduced => "reduced",
+        }
+    }
+}
+
+/// A complete scene: model parameters, lattice, and run length.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Scene {
+    /// Short name (`sdpd run NAME`).
+    pub name: &'static str,
+    /// One line that says what the scene shows.
+    pub about: &'static str,
+    /// Units of every number.
+    pub units: Units,
+    /// Model parameters (box lengths are `lattice.n * dx`).
+    pub config: Config,
+    /// Particles and chains.
+    pub lattice: Lattice,
+    /// Steps of a run.
+    pub steps: u64,
+}
+
+const fn lattice(n: [u32; 3], dx: Real, chains: u32, beads: u32, placement: Placement) -> Lattice {
+    Lattice {
+        n,
+        dx,
+        jitter: 0.05,
+        solvent_kind: 0,
+        bead_kind: 1,
+        chains,
+        beads,
+        placement,
+    }
+}
+
+/// Reduced-unit parameters (model reference, section 7) for a lattice `n` in `dim`
+/// dimensions.
+const fn reduced(dim: u8, n: [u32; 3], body: BodyForce, support: Real) -> Config {
+    let gamma = 7.0;
+    let p0 = 1.0 * 10.0 * 10.0 / gamma;
+    Config {
+        dim,
+        box_len: [n[0] as Real, n[1] as Real, n[2] as Real],
+        dx: 1.0,
+        kernel: KernelKind::Lucy,
+        support,
+        eos: Eos {
+            p0,
+            rho0: 1.0,
+            gamma,
+            b: -p0,
+        },
+        eta: 5.0,
+        kt: 1.0,
+        noise: NoiseVariant::EspanolRevenga,
+        normals: NormalMethod::BoxMuller,
+        body,
+        fene: Fene {
+            k: 50.0 / (1.4 * 1.4),
+            r0: 1.4,
+        },
+        kinds: 2,
+        masses: [1.0; MAX_KINDS],
+        dt: 0.02,
+        lambda: 0.5,
+        seed: 1,
+    }
+}
+
+/// The paper's Table 2 in SI units for a lattice `n`.
+const fn table2(n: [u32; 3], body: BodyForce) -> Config {
+    let dx = 2.5e-5;
+    let rho0 = 1000.0;
+    let c = 0.3;
+    let gamma = 7.0;
+    let p0 = rho0 * c * c / gamma;
+    let m = rho0 * dx * dx * dx;
+    Config {
+        dim: 3,
+        box_len: [n[0] as Real * dx, n[1] as Real * dx, n[2] as Real * dx],
+        dx,
+        kernel: KernelKind::Lucy,
+        support: 2.7 * dx,
+        eos: Eos {
+            p0,
+            rho0,
+            gamma,
+            b: -p0,
+        },
+        eta: 0.015,
+        kt: 1.38e-14,
+        noise: NoiseVariant::EspanolRevenga,
+        normals: NormalMethod::BoxMuller,
+        body,
+        fene: Fene {
+            k: 5.3e-4,
+            r0: 1.4 * dx,
+        },
+        kinds: 2,
+        masses: [m; MAX_KINDS],
+        dt: 5.2e-6,
+        lambda: 0.5,
+        seed: 1,
+    }
+}
+
+const RPF_BOX: [u32; 3] = [29, 73, 15];
+const RPF_G: BodyForce = BodyForce::ReversePoiseuille { g: 6.12 };
+
+/// Every built-in scene; the first is the default.
+pub const PRESETS: [Scene; 11] = [
+    Scene {
+        name: "default",
+        about: "2D polymer solution (24 chains of 12 beads) in reverse-Poiseuille flow, reduced units",
+        units: Units::Reduced,
+        config: reduced(
+            2,
+            [32, 64, 1],
+            BodyForce::ReversePoiseuille { g: 0.03 },
+            2.7,
+        ),
+        lattice: lattice([32, 64, 1], 1.0, 24, 12, Placement::Spread),
+        steps: 4000,
+    },
+    Scene {
+        name: "rpf-2d",
+        about: "2D reverse-Poiseuille polymer solution for the browser (16 chains of 10 beads)",
+        units: Units::Reduced,
+        config: reduced(
+            2,
+            [24, 48, 1],
+            BodyForce::ReversePoiseuille { g: 0.05 },
+            2.7,
+        ),
+        lattice: lattice([24, 48, 1], 1.0, 16, 10, Placement::Spread),
+        steps: 2000,
+    },
+    Scene {
+        name: "chain-3d",
+        about: "one 3D chain of 16 beads tumbling in solvent, 14^3 box, reduced units",
+        units: Units::Reduced,
+        config: reduced(3, [14, 14, 14], BodyForce::None, 2.7),
+        lattice: lattice([14, 14, 14], 1.0, 1, 16, Placement::Spread),
+        steps: 2000,
+    },
+    Scene {
+        name: "melt-2d",
+        about: "2D melt of 10-bead chains filling a 30 x 30 box, reduced units",
+        units: Units::Reduced,
+        config: reduced(2, [30, 30, 1], BodyForce::None, 2.7),
+        lattice: lattice([30, 30, 1], 1.0, 90, 10, Placement::Packed),
+        steps: 2000,
+    },
+    Scene {
+        name: "single-chain",
+        about: "paper section 3: one chain of 20 beads in a 44^3 box (set lattice.beads for N = 5..100)",
+        units: Units::Reduced,
+        config: {
+            let mut c = reduced(3, [44, 44, 44], BodyForce::None, 2.7);
+            c.dt = 0.025;
+            c
+        },
+        lattice: lattice([44, 44, 44], 1.0, 1, 20, Placement::Spread),
+        steps: 100_000,
+    },
+    Scene {
+        name: "rpf-solvent",
+        about: "paper section 4: pure solvent in reverse-Poiseuille flow, Table 2, 29 x 73 x 15",
+        units: Units::Si,
+        config: table2(RPF_BOX, RPF_G),
+        lattice: lattice(RPF_BOX, 2.5e-5, 0, 0, Placement::Packed),
+        steps: 1_000_000,
+    },
+    Scene {
+        name: "melt-n2",
+        about: "paper section 4: melt of dimers (N = 2) in reverse-Poiseuille flow, Table 2",
+        units: Units::Si,
+        config: table2(RPF_BOX, RPF_G),
+        // 31755 sites: 15877 dimers, one solvent particle left over.
+        lattice: lattice(RPF_BOX, 2.5e-5, 15877, 2, Placement::Packed),
+        steps: 1_000_000,
+    },
+    Scene {
+        name: "melt-n5",
+        about: "paper section 4: melt of 5-bead chains in reverse-Poiseuille flow, Table 2",
+        units: Units::Si,
+        config: table2(RPF_BOX, RPF_G),
+        lattice: lattice(RPF_BOX, 2.5e-5, 6351, 5, Placement::Packed),
+        steps: 1_000_000,
+    },
+    Scene {
+        name: "melt-n25",
+        about: "paper section 4: melt of 25-bead chains in reverse-Poiseuille flow, Table 2",
+        units: Units::Si,
+        config: table2(RPF_BOX, RPF_G),
+        // 31755 = 25 * 1270 + 5: five solvent particles left over.
+        lattice: lattice(RPF_BOX, 2.5e-5, 1270, 25, Placement::Packed),
+        steps: 1_000_000,
+    },
+    Scene {
+        name: "solution-50",
+        about: "paper section 4: 50% solution of 25-bead chains in reverse-Poiseuille flow, Table 2",
+        units: Units::Si,
+        config: table2(RPF_BOX, RPF_G),
+        lattice: lattice(RPF_BOX, 2.5e-5, 635, 25, Placement::Spread),
+        steps: 1_000_000,
+    },
+    Scene {
+        name: "golden",
+        about: "small asymmetric 3D scene with noise, chains and body force: the determinism check",
+        units: Units::Reduced,
+        config: {
+            let mut c = reduced(
+                3,
+                [9, 10, 11],
+                BodyForce::ReversePoiseuille { g: 0.05 },
+                2.7,
+            );
+            c.seed = 20161;
+            c.masses = [1.0, 1.5, 1.0, 1.0];
+            c
+        },
+        lattice: lattice([9, 10, 11], 1.0, 3, 7, Placement::Spread),
+        steps: 200,
+    },
+];
+
+/// The preset called `name`.
+///
+/// ```
+/// assert_eq!(sdpd::preset::find("default").unwrap().name, "default");
+/// assert!(sdpd::preset::find("nope").is_none());
+/// ```
+pub fn find(name: &str) -> Option<&'static Scene> {
+    PRESETS.iter().find(|s| s.name == name)
+}
+
+/// The default scene.
+pub fn default_scene() -> &'static Scene {
+    &PRESETS[0]
+}
+
+/// Setting up a scene failed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SetupError {
+    /// A model parameter is invalid.
+    Param(crate::ParamError),
+    /// The lattice or chains are invalid.
+    Scene(crate::scene::SceneError),
+    /// The particles could not be built into a simulation.
+    Build(crate::BuildError),
+}
+
+impl core::fmt::Display for SetupError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            SetupError::Param(e) => e.fmt(f),
+            SetupError::Scene(e) => e.fmt(f),
+            SetupError::Build(e) => e.fmt(f),
+        }
+    }
+}
+
+impl core::error::Error for SetupError {}
+
+impl Scene {
+    /// Validated parameters.
+    pub fn params(&self) -> Result<crate::Params, SetupError> {
+        crate::Params::new(&self.config).map_err(SetupError::Param)
+    }
+
+    /// The storage the scene needs.
+    pub fn sizes(&self) -> Result<crate::Sizes, SetupError> {
+        let p = self.params()?;
+        self.lattice.validate().map_err(SetupError::Scene)?;
+        Ok(self.lattice.sizes(p.cells()))
+    }
+
+    /// Build the scene in `slices` (at least [`Scene::sizes`]): lattice, chains,
+    /// Maxwell velocities at `config.kt`, initial forces.
+    pub fn build<'a>(&self, slices: crate::Slices<'a>) -> Result<crate::Sim<'a>, SetupError> {
+        let p = self.params()?;
+        let mut b = crate::Builder::new(p, slices).map_err(SetupError::Build)?;
+        self.lattice
+            .populate(&mut b, self.config.kt)
+            .map_err(SetupError::Scene)?;
+        b.build().map_err(SetupError::Build)
+    }
+}

@@ -1,0 +1,271 @@
+//! Scene building in the core, identical on every target: a cubic (3D) or square
+//! (2D) lattice, jitter from the seed, chains laid serpentine through the lattice,
+//! and Maxwell velocities at `kT` with zero total momentum.
+//!
+//! Lattice sites are numbered along a serpentine (boustrophedon) path: x runs
+//! forward on even rows and backward on odd ones, rows run forward in even planes
+//! and backward in odd ones, so consecutive sites are always nearest neighbours and
+//! a chain's bonds start at length `dx` (plus jitter) wherever it turns. The site
+//! number is the particle id, so a chain is a run of consecutive ids.
+
+use crate::error::CapacityError;
+use crate::noise::{NormalMethod, Stream, TAG_JITTER, TAG_MAXWELL};
+use crate::sim::{Builder, Particle};
+use crate::storage::{Chain, Sizes};
+use crate::{Real, Vec3, math};
+use core::fmt;
+
+/// Where chains sit along the serpentine path.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Placement {
+    /// Evenly spread: chain `c` starts at site `c * (sites / chains)`.
+    Spread,
+    /// Back to back from site 0 (a melt when they fill the box).
+    Packed,
+}
+
+impl Placement {
+    /// Name used in scene files.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Placement::Spread => "spread",
+            Placement::Packed => "packed",
+        }
+    }
+
+    /// Parse a name written by [`Placement::name`].
+    pub fn from_name(s: &str) -> Option<Self> {
+        [Placement::Spread, Placement::Packed]
+            .into_iter()
+            .find(|p| p.name() == s)
+    }
+}
+
+/// A lattice scene.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lattice {
+    /// Sites per axis (z = 1 in 2D).
+    pub n: [u32; 3],
+    /// Lattice spacing.
+    pub dx: Real,
+    /// Uniform jitter of each coordinate, as a fraction of `dx` (`0 <= jitter < 0.5`).
+    pub jitter: Real,
+    /// Kind of solvent particles.
+    pub solvent_kind: u8,
+    /// Kind of chain beads.
+    pub bead_kind: u8,
+    /// Number of chains.
+    pub chains: u32,
+    /// Beads per chain (>= 1 when there are chains).
+    pub beads: u32,
+    /// Where chains go.
+    pub placement: Placement,
+}
+
+/// A lattice scene that cannot be built.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SceneError {
+    /// The chains need more sites than the lattice has.
+    ChainsDoNotFit {
+        /// Sites the chains need.
+        needed: u64,
+        /// Sites available (for spread chains: per chain).
+        available: u64,
+    },
+    /// Jitter outside `0 <= jitter < 0.5`.
+    Jitter(f64),
+    /// The lattice does not match the box (`n * dx` must equal the box length).
+    BoxMismatch {
+        /// Axis.
+        axis: u8,
+    },
+    /// Storage too small.
+    Capacity {
+        /// What ran out: "particles", "bonds" or "chains".
+        what: &'static str,
+        /// The capacity.
+        capacity: usize,
+    },
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            SceneError::ChainsDoNotFit { needed, available } => write!(
+                f,
+                "chains need {needed} lattice sites but {available} are available: \
+                 allowed chains * beads <= sites (spread: beads <= sites / chains)"
+            ),
+            SceneError::Jitter(j) => {
+                write!(f, "jitter = {j} is out of range: allowed 0 <= jitter < 0.5")
+            }
+            SceneError::BoxMismatch { axis } => write!(
+                f,
+                "lattice sites times dx differ from box.{} of the parameters",
+                ["x", "y", "z"][axis as usize % 3]
+            ),
+            SceneError::Capacity { what, capacity } => {
+                write!(f, "storage holds {capacity} {what}, too few for the scene")
+            }
+        }
+    }
+}
+
+impl core::error::Error for SceneError {}
+
+impl Lattice {
+    /// Number of sites.
+    pub fn sites(&self) -> u64 {
+        self.n[0] as u64 * self.n[1] as u64 * self.n[2] as u64
+    }
+
+    /// Particles, bonds and chains of the scene (cells from the parameters).
+    pub fn sizes(&self, cells: usize) -> Sizes {
+        let beads = if self.chains > 0 {
+            self.beads as usize
+        } else {
+            0
+        };
+        Sizes {
+            particles: self.sites() as usize,
+            cells,
+            bonds: self.chains as usize * beads.saturating_sub(1),
+            chains: self.chains as usize,
+        }
+    }
+
+    /// Box lengths `n * dx`.
+    pub fn box_len(&self) -> [Real; 3] {
+        [
+            self.n[0] as Real * self.dx,
+            self.n[1] as Real * self.dx,
+            self.n[2] as Real * self.dx,
+        ]
+    }
+
+    /// The site of serpentine number `k`.
+    pub fn site(&self, k: u64) -> [u32; 3] {
+        let [nx, ny, _] = [self.n[0] as u64, self.n[1] as u64, self.n[2] as u64];
+        let plane = k / (nx * ny);
+        let within = k % (nx * ny);
+        let row = within / nx;
+        let col = within % nx;
+        let iy = if plane.is_multiple_of(2) { row } else { ny - 1 - row };
+        let ix = if (plane * ny + row).is_multiple_of(2) {
+            col
+        } else {
+            nx - 1 - col
+        };
+        [ix as u32, iy as u32, plane as u32]
+    }
+
+    /// First site of chain `c`.
+    fn chain_start(&self, c: u32) -> u64 {
+        match self.placement {
+            Placement::Packed => c as u64 * self.beads as u64,
+            Placement::Spread => {
+                let stride = self.sites() / self.chains as u64;
+                c as u64 * stride + (stride - self.beads as u64) / 2
+            }
+        }
+    }
+
+    /// Check that the chains fit and the jitter is in range.
+    pub fn validate(&self) -> Result<(), SceneError> {
+        if !(self.jitter >= 0.0 && self.jitter < 0.5) {
+            return Err(SceneError::Jitter(self.jitter as f64));
+        }
+        if self.chains == 0 {
+            return Ok(());
+        }
+        let need = self.chains as u64 * self.beads as u64;
+        let ok = match self.placement {
+            Placement::Packed => need <= self.sites(),
+            Placement::Spread => self.beads as u64 <= self.sites() / self.chains as u64,
+        };
+        if !ok || self.beads == 0 {
+            let available = match self.placement {
+                Placement::Packed => self.sites(),
+                Placement::Spread => self.sites() / self.chains as u64,
+            };
+            return Err(SceneError::ChainsDoNotFit {
+                needed: need,
+                available,
+            });
+        }
+        Ok(())
+    }
+
+    /// Add the scene to a builder: particles (ids = serpentine site numbers), chains
+    /// and their bonds, Maxwell velocities at `kt` (zero when `kt = 0`) with zero
+    /// total momentum.
+    pub fn populate(&self, b: &mut Builder<'_>, kt: Real) -> Result<(), SceneError> {
+        self.validate()?;
+        let cfg = *b.params().config();
+        let want = self.box_len();
+        for a in 0..cfg.dim as usize {
+            if math::abs(want[a] - cfg.box_len[a]) > 1e-6 * cfg.box_len[a] {
+                return Err(SceneError::BoxMismatch { axis: a as u8 });
+            }
+        }
+        let seed = cfg.seed;
+        let cap = b.capacity();
+        let chain_of = |k: u64| -> bool {
+            if self.chains == 0 {
+                return false;
+            }
+            let c = match self.placement {
+                Placement::Packed => k / self.beads as u64,
+                Placement::Spread => k / (self.sites() / self.chains as u64),
+            };
+            if c >= self.chains as u64 {
+                return false;
+            }
+            let s = self.chain_start(c as u32);
+            k >= s && k < s + self.beads as u64
+        };
+        let three_d = cfg.dim == 3;
+        for k in 0..self.sites() {
+            let site = self.site(k);
+            let id = k as u32;
+            let mut j = Stream::new(seed, TAG_JITTER, 0, id, 0, NormalMethod::Uniform);
+            let mut pos = Vec3::zeros();
+            for a in 0..cfg.dim as usize {
+                let u = j.uniform();
+                pos[a] = (site[a] as Real + 0.5 + self.jitter * (2.0 * u - 1.0)) * self.dx;
+            }
+            let kind = if chain_of(k) {
+                self.bead_kind
+            } else {
+                self.solvent_kind
+            };
+            let mut vel = Vec3::zeros();
+            if kt > 0.0 {
+                let m = cfg.masses[kind as usize % cfg.masses.len()];
+                let mut g = Stream::new(seed, TAG_MAXWELL, 0, id, 0, NormalMethod::BoxMuller);
+                vel = g.normal_vec(if three_d { 3 } else { 2 }) * math::sqrt(kt / m);
+            }
+            b.add_particle(Particle { id, kind, pos, vel }).map_err(
+                |e: CapacityError<Particle>| SceneError::Capacity {
+                    what: "particles",
+                    capacity: e.capacity,
+                },
+            )?;
+        }
+        for c in 0..self.chains {
+            let first = self.chain_start(c) as u32;
+            b.add_chain(Chain {
+                first,
+                len: self.beads,
+            })
+            .map_err(|_| SceneError::Capacity {
+                what: "chains or bonds",
+                capacity: cap.chains,
+            })?;
+        }
+        if kt > 0.0 {
+            b.zero_momentum();
+        }
+        Ok(())
+    }
+}

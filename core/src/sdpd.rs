@@ -1,0 +1,263 @@
+//! The SDPD force field (paper Eq. 1-5 with the corrections of the model
+//! reference): summation density, equation of state, pressure, viscous friction
+//! and thermal noise per pair, FENE bonds and the body force.
+//!
+//! With `F_ij = -W'(r)/r`, `e = r_ij/r` and `v_ij = v_i - v_j`, the pair force on `i` is
+//!
+//! ```text
+//! (p_i/d_i^2 + p_j/d_j^2) F r_ij                 pressure
+//! - friction(v_ij) + R_ij                        viscous friction and noise, by variant:
+//!   paper, full      -gamma v_ij,  gamma = eta (1/d_i^2 + 1/d_j^2) F
+//!   espanol-revenga  -gamma_ER (v_ij + e (e.v_ij)),  gamma_ER = a F/(d_i d_j),
+//!                    a = 2 eta (D+2)/(D+3)  (5 eta/3 in 3D)
+//!   central          -b e (e.v_ij),  b = (D+2) eta (1/d_i^2 + 1/d_j^2) F
+//! ```
+//!
+//! and `-` the same on `j`. Every pair term is antisymmetric, so the total momentum
+//! changes only by the body force. The noise `R_ij` is the impulse of
+//! [`crate::noise`] divided by `dt`. In 2D the `espanol-revenga` coefficient
+//! `a = 8 eta/5` gives shear viscosity `eta` and bulk viscosity `2 eta/5`.
+
+use crate::cells::{CellGrid, min_image};
+use crate::error::{Quantity, StepError};
+use crate::fene::Bond;
+use crate::noise::{NoiseVariant, Stream, TAG_PAIR, shaped};
+use crate::params::{BodyForce, Params};
+use crate::{Real, Vec3, math};
+
+/// Mutable per-particle work arrays of one force evaluation.
+pub(crate) struct Work<'s> {
+    pub force: &'s mut [Vec3],
+    pub dens: &'s mut [Real],
+    pub inv_d: &'s mut [Real],
+    pub pterm: &'s mut [Real],
+    pub cell_of: &'s mut [u32],
+    pub order: &'s mut [u32],
+    pub cell_start: &'s mut [u32],
+}
+
+/// Read-only particle state of one force evaluation.
+#[derive(Clone, Copy)]
+pub(crate) struct State<'s> {
+    pub id: &'s [u32],
+    pub kind: &'s [u8],
+    pub pos: &'s [Vec3],
+    pub vel: &'s [Vec3],
+    pub bonds: &'s [Bond],
+}
+
+/// Bin the particles and compute densities, `1/d` and `p/d^2`.
+pub(crate) fn density(
+    p: &Params,
+    grid: &CellGrid,
+    st: State<'_>,
+    w: &mut Work<'_>,
+    step: u64,
+) -> Result<(), StepError> {
+    let n = st.pos.len();
+    grid.bin(st.pos, w.cell_of, w.order, w.cell_start);
+    let k = p.kernel();
+    let dens = &mut w.dens[..n];
+    dens.fill(k.w(0.0));
+    grid.for_each_pair(
+        st.pos,
+        &w.order[..n],
+        w.cell_start,
+        k.support(),
+        |i, j, _, r2| {
+            let wij = k.w(math::sqrt(r2));
+            dens[i] += wij;
+            dens[j] += wij;
+        },
+    );
+    let cfg = p.config();
+    for i in 0..n {
+        let d = dens[i];
+        if !d.is_finite() {
+            return Err(StepError::NonFinite {
+                step,
+                particle: st.id[i],
+                quantity: Quantity::Density,
+            });
+        }
+        if d <= 0.0 {
+            return Err(StepError::DensityNotPositive {
+                step,
+                particle: st.id[i],
+                value: d as f64,
+            });
+        }
+        let inv = 1.0 / d;
+        let pr = cfg.eos.pressure(cfg.masses[st.kind[i] as usize] * d);
+        w.inv_d[i] = inv;
+        w.pterm[i] = pr * inv * inv;
+        if !w.pterm[i].is_finite() {
+            return Err(StepError::NonFinite {
+                step,
+                particle: st.id[i],
+                quantity: Quantity::Density,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Friction form, as a const parameter of the pair loop.
+const MORRIS: u8 = 0;
+const ER: u8 = 1;
+const CENTRAL: u8 = 2;
+
+/// Compute densities and all forces at `step` for the state `st`.
+pub(crate) fn forces(
+    p: &Params,
+    grid: &CellGrid,
+    st: State<'_>,
+    w: &mut Work<'_>,
+    step: u64,
+) -> Result<(), StepError> {
+    density(p, grid, st, w, step)?;
+    let n = st.pos.len();
+    w.force[..n].fill(Vec3::zeros());
+    let noise = p.config().kt > 0.0;
+    match (p.config().noise, noise) {
+        (NoiseVariant::Paper | NoiseVariant::Full, false) => {
+            pairs::<MORRIS, false>(p, grid, st, w, step)
+        }
+        (NoiseVariant::Paper | NoiseVariant::Full, true) => {
+            pairs::<MORRIS, true>(p, grid, st, w, step)
+        }
+        (NoiseVariant::EspanolRevenga, false) => pairs::<ER, false>(p, grid, st, w, step),
+        (NoiseVariant::EspanolRevenga, true) => pairs::<ER, true>(p, grid, st, w, step),
+        (NoiseVariant::Central, false) => pairs::<CENTRAL, false>(p, grid, st, w, step),
+        (NoiseVariant::Central, true) => pairs::<CENTRAL, true>(p, grid, st, w, step),
+    }
+    if !st.bonds.is_empty() {
+        bonds(p, st, w.force, step)?;
+    }
+    body(p, st, w.force);
+    for i in 0..n {
+        let f = &w.force[i];
+        if !(f.x.is_finite() && f.y.is_finite() && f.z.is_finite()) {
+            return Err(StepError::NonFinite {
+                step,
+                particle: st.id[i],
+                quantity: Quantity::Force,
+            });
+        }
+    }
+    Ok(())
+}
+
+#[inline(always)]
+fn pairs<const FRICTION: u8, const NOISE: bool>(
+    p: &Params,
+    grid: &CellGrid,
+    st: State<'_>,
+    w: &mut Work<'_>,
+    step: u64,
+) {
+    let cfg = p.config();
+    let k = p.kernel();
+    let dim = cfg.dim;
+    let dimr = dim as Real;
+    let eta = cfg.eta;
+    let er_a = 2.0 * eta * (dimr + 2.0) / (dimr + 3.0);
+    let central_b = (dimr + 2.0) * eta;
+    // Noise amplitude: sqrt(2 kT gamma / dt) times the covariance shape.
+    let (alpha, alpha_beta) = cfg.noise.covariance_shape(dim);
+    let (sa, sab) = (math::sqrt(alpha), math::sqrt(alpha_beta));
+    let two_kt_dt = 2.0 * cfg.kt / cfg.dt;
+    let seed = cfg.seed;
+    let normals = cfg.normals;
+    let (pterm, inv_d) = (&*w.pterm, &*w.inv_d);
+    let force = &mut *w.force;
+    let n = st.pos.len();
+    grid.for_each_pair(
+        st.pos,
+        &w.order[..n],
+        w.cell_start,
+        k.support(),
+        |i, j, rij, r2| {
+            let fk = k.f(math::sqrt(r2));
+            let r = math::sqrt(r2);
+            let e = if r > 0.0 { rij / r } else { Vec3::zeros() };
+            let vij = st.vel[i] - st.vel[j];
+            let mut fij = rij * ((pterm[i] + pterm[j]) * fk);
+            let gamma = match FRICTION {
+                MORRIS => {
+                    let g = eta * (inv_d[i] * inv_d[i] + inv_d[j] * inv_d[j]) * fk;
+                    fij -= vij * g;
+                    g
+                }
+                ER => {
+                    let g = er_a * fk * inv_d[i] * inv_d[j];
+                    fij -= (vij + e * e.dot(&vij)) * g;
+                    g
+                }
+                _ => {
+                    let g = central_b * (inv_d[i] * inv_d[i] + inv_d[j] * inv_d[j]) * fk;
+                    fij -= e * (g * e.dot(&vij));
+                    g
+                }
+            };
+            if NOISE {
+                let (a, b) = (st.id[i], st.id[j]);
+                let (lo, hi, sgn) = if a < b { (a, b, 1.0) } else { (b, a, -1.0) };
+                let mut s = Stream::new(seed, TAG_PAIR, step, lo, hi, normals);
+                let amp = sgn * math::sqrt(two_kt_dt * gamma);
+                if FRICTION == CENTRAL {
+                    fij += e * (amp * s.normal());
+                } else {
+                    let g = s.normal_vec(dim);
+                    fij += shaped(&g, &e, sa, sab) * amp;
+                }
+            }
+            force[i] += fij;
+            force[j] -= fij;
+        },
+    );
+}
+
+fn bonds(p: &Params, st: State<'_>, force: &mut [Vec3], step: u64) -> Result<(), StepError> {
+    let fene = p.config().fene;
+    let len = p.config().box_len;
+    for (k, b) in st.bonds.iter().enumerate() {
+        let (a, c) = (b.a as usize, b.b as usize);
+        let r = min_image(st.pos[a] - st.pos[c], &len);
+        let r2 = r.norm_squared();
+        match fene.force(&r, r2) {
+            Some(f) => {
+                force[a] += f;
+                force[c] -= f;
+            }
+            None => {
+                return Err(StepError::BondBroken {
+                    step,
+                    bond: k,
+                    length: math::sqrt(r2) as f64,
+                    r0: fene.r0 as f64,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+fn body(p: &Params, st: State<'_>, force: &mut [Vec3]) {
+    let cfg = p.config();
+    match cfg.body {
+        BodyForce::None => {}
+        BodyForce::Constant(g) => {
+            for (i, f) in force[..st.pos.len()].iter_mut().enumerate() {
+                *f += g * cfg.masses[st.kind[i] as usize];
+            }
+        }
+        BodyForce::ReversePoiseuille { g } => {
+            let half = 0.5 * cfg.box_len[1];
+            for (i, f) in force[..st.pos.len()].iter_mut().enumerate() {
+                let mg = g * cfg.masses[st.kind[i] as usize];
+                f.x += if st.pos[i].y < half { mg } else { -mg };
+            }
+        }
+    }
+}

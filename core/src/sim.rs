@@ -1,0 +1,514 @@
+//! Building a simulation: particles, bonds and chains go into fixed-capacity
+//! storage through a [`Builder`], which checks them and becomes a [`Sim`].
+//!
+//! Building puts the particles in increasing id order, so the trajectory depends
+//! only on the particles, never on the order they were added in. After building,
+//! bonds and chains refer to storage indices, which never change.
+
+use crate::cells::{CellGrid, min_image, wrap_coord};
+use crate::error::{BuildError, CapacityError};
+use crate::fene::Bond;
+use crate::params::Params;
+use crate::sdpd::{self, State, Work};
+use crate::storage::{Chain, Sizes, Slices};
+use crate::{Real, Vec3, math};
+
+/// One particle to add.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Particle {
+    /// Unique id; it keys the noise and orders the storage.
+    pub id: u32,
+    /// Kind, below [`crate::Config::kinds`].
+    pub kind: u8,
+    /// Position (wrapped into the box when built).
+    pub pos: Vec3,
+    /// Velocity.
+    pub vel: Vec3,
+}
+
+/// Collects particles, bonds and chains into fixed storage.
+#[derive(Debug)]
+pub struct Builder<'a> {
+    pub(crate) params: Params,
+    pub(crate) grid: CellGrid,
+    pub(crate) s: Slices<'a>,
+    pub(crate) n: usize,
+    pub(crate) nb: usize,
+    pub(crate) nc: usize,
+}
+
+impl Params {
+    /// The cell grid these parameters imply.
+    pub fn grid(&self) -> CellGrid {
+        let c = self.config();
+        CellGrid::new(c.dim, c.box_len, c.support)
+    }
+
+    /// Number of cells the storage must provide.
+    pub fn cells(&self) -> usize {
+        self.grid().cells()
+    }
+}
+
+impl<'a> Builder<'a> {
+    /// Start building in the given storage. Fails when the per-particle slices differ
+    /// in length or there are fewer cell slots than [`Params::cells`].
+    pub fn new(params: Params, s: Slices<'a>) -> Result<Self, BuildError> {
+        if let Some((field, len)) = s.mismatch() {
+            return Err(BuildError::Storage {
+                field,
+                len,
+                needed: s.id.len(),
+            });
+        }
+        let grid = params.grid();
+        if s.cell_start.len() < grid.cells() {
+            return Err(BuildError::Storage {
+                field: "cell_start",
+                len: s.cell_start.len(),
+                needed: grid.cells(),
+            });
+        }
+        Ok(Builder {
+            params,
+            grid,
+            s,
+            n: 0,
+            nb: 0,
+            nc: 0,
+        })
+    }
+
+    /// The capacities of the storage.
+    pub fn capacity(&self) -> Sizes {
+        self.s.sizes()
+    }
+
+    /// Particles added so far.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// Whether no particle was added.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// Add a particle; when full, it is handed back.
+    pub fn add_particle(&mut self, p: Particle) -> Result<(), CapacityError<Particle>> {
+        if self.n == self.s.id.len() {
+            return Err(CapacityError {
+                item: p,
+                capacity: self.n,
+            });
+        }
+        let i = self.n;
+        self.s.id[i] = p.id;
+        self.s.kind[i] = p.kind;
+        self.s.pos[i] = p.pos;
+        self.s.vel[i] = p.vel;
+        self.n += 1;
+        Ok(())
+    }
+
+    /// Add a FENE bond between two particle ids; when full, it is handed back.
+    pub fn add_bond(&mut self, b: Bond) -> Result<(), CapacityError<Bond>> {
+        if self.nb == self.s.bonds.len() {
+            return Err(CapacityError {
+                item: b,
+                capacity: self.nb,
+            });
+        }
+        self.s.bonds[self.nb] = b;
+        self.nb += 1;
+        Ok(())
+    }
+
+    /// Add a chain of `len` beads with consecutive ids from `first`, and its
+    /// `len - 1` bonds. When the chain or its bonds do not fit, nothing is added and
+    /// the chain is handed back.
+    pub fn add_chain(&mut self, c: Chain) -> Result<(), CapacityError<Chain>> {
+        let bonds = c.len.saturating_sub(1) as usize;
+        if self.nc == self.s.chains.len() {
+            return Err(CapacityError {
+                item: c,
+                capacity: self.nc,
+            });
+        }
+        if self.nb + bonds > self.s.bonds.len() {
+            return Err(CapacityError {
+                item: c,
+                capacity: self.s.bonds.len(),
+            });
+        }
+        for k in 0..bonds as u32 {
+            self.s.bonds[self.nb] = Bond {
+                a: c.first + k,
+                b: c.first + k + 1,
+            };
+            self.nb += 1;
+        }
+        self.s.chains[self.nc] = c;
+        self.nc += 1;
+        Ok(())
+    }
+
+    /// Velocities added so far, in insertion order.
+    pub fn velocities_mut(&mut self) -> &mut [Vec3] {
+        &mut self.s.vel[..self.n]
+    }
+
+    /// Kinds added so far, in insertion order.
+    pub fn kinds(&self) -> &[u8] {
+        &self.s.kind[..self.n]
+    }
+
+    /// Remove the mean momentum: `v_i -= P / M`.
+    pub fn zero_momentum(&mut self) {
+        let masses = self.params.config().masses;
+        let mut p = Vec3::zeros();
+        let mut m = 0.0;
+        for i in 0..self.n {
+            let mi = masses[(self.s.kind[i] as usize) % masses.len()];
+            p += self.s.vel[i] * mi;
+            m += mi;
+        }
+        if m > 0.0 {
+            let u = p / m;
+            for v in &mut self.s.vel[..self.n] {
+                *v -= u;
+            }
+        }
+    }
+
+    /// Check everything, order by id and compute the initial forces at step 0.
+    pub fn build(self) -> Result<Sim<'a>, BuildError> {
+        self.finish(0, None)
+    }
+
+    /// As [`Builder::build`] for a state saved at `step`, with its saved forces (one
+    /// per particle, in increasing id order: [`Sim::forces`] of the saved run).
+    /// The saved forces are used as they are, so a resumed run continues the saved
+    /// one bit for bit.
+    pub fn build_resumed(self, step: u64, forces: &[Vec3]) -> Result<Sim<'a>, BuildError> {
+        if forces.len() != self.n {
+            return Err(BuildError::Storage {
+                field: "forces",
+                len: forces.len(),
+                needed: self.n,
+            });
+        }
+        self.finish(step, Some(forces))
+    }
+
+    fn finish(mut self, step: u64, forces: Option<&[Vec3]>) -> Result<Sim<'a>, BuildError> {
+        let n = self.n;
+        let cfg = *self.params.config();
+        self.sort_by_id();
+        let s = &mut self.s;
+        for i in 0..n {
+            if i > 0 && s.id[i] == s.id[i - 1] {
+                return Err(BuildError::DuplicateId(s.id[i]));
+            }
+            if s.kind[i] >= cfg.kinds {
+                return Err(BuildError::UnknownKind {
+                    id: s.id[i],
+                    kind: s.kind[i],
+                });
+            }
+            let (p, v) = (s.pos[i], s.vel[i]);
+            if !(p.iter().chain(v.iter()).all(|x| x.is_finite())) {
+                return Err(BuildError::NonFinite { id: s.id[i] });
+            }
+            for a in 0..3 {
+                s.pos[i][a] = if a < cfg.dim as usize {
+                    wrap_coord(p[a], cfg.box_len[a])
+                } else {
+                    0.0
+                };
+                if a >= cfg.dim as usize {
+                    s.vel[i][a] = 0.0;
+                }
+            }
+        }
+        let ids = &s.id[..n];
+        let index = |id: u32| ids.binary_search(&id).ok();
+        for k in 0..self.nb {
+            let b = s.bonds[k];
+            let a = index(b.a).ok_or(BuildError::BadBond { bond: k, id: b.a })?;
+            let c = index(b.b).ok_or(BuildError::BadBond { bond: k, id: b.b })?;
+            if a == c {
+                return Err(BuildError::BadBond { bond: k, id: b.b });
+            }
+            let r = min_image(s.pos[a] - s.pos[c], &cfg.box_len).norm();
+            if r >= cfg.fene.r0 {
+                return Err(BuildError::BondTooLong {
+                    bond: k,
+                    length: r as f64,
+                    r0: cfg.fene.r0 as f64,
+                });
+            }
+            s.bonds[k] = Bond {
+                a: a as u32,
+                b: c as u32,
+            };
+        }
+        for k in 0..self.nc {
+            let c = s.chains[k];
+            let first = index(c.first).ok_or(BuildError::BadChain { chain: k })?;
+            let last = first + c.len as usize;
+            if c.len == 0 || last > n || ids[last - 1] != c.first + (c.len - 1) {
+                return Err(BuildError::BadChain { chain: k });
+            }
+            s.chains[k] = Chain {
+                first: first as u32,
+                len: c.len,
+            };
+        }
+        let mut sim = Sim {
+            params: self.params,
+            grid: self.grid,
+            s: self.s,
+            n,
+            nb: self.nb,
+            nc: self.nc,
+            step,
+        };
+        match forces {
+            Some(f) => {
+                sim.s.force[..n].copy_from_slice(f);
+                sim.refresh_density()?;
+            }
+            None => sim.initial_forces()?,
+        }
+        Ok(sim)
+    }
+
+    /// Permute all per-particle arrays into increasing id order (stable for equal
+    /// ids), using `order` as the permutation.
+    fn sort_by_id(&mut self) {
+        let n = self.n;
+        let s = &mut self.s;
+        for (k, o) in s.order[..n].iter_mut().enumerate() {
+            *o = k as u32;
+        }
+        let ids = &s.id[..n];
+        s.order[..n].sort_unstable_by_key(|&k| (ids[k as usize], k));
+        // Apply new[j] = old[order[j]] cycle by cycle.
+        for i in 0..n {
+            if s.order[i] as usize == i {
+                continue;
+            }
+            let mut j = i;
+            loop {
+                let k = s.order[j] as usize;
+                s.order[j] = j as u32;
+                if k == i {
+                    break;
+                }
+                s.id.swap(j, k);
+                s.kind.swap(j, k);
+                s.pos.swap(j, k);
+                s.vel.swap(j, k);
+                j = k;
+            }
+        }
+    }
+}
+
+/// A running simulation over fixed storage. Particles are held in increasing id order.
+#[derive(Debug)]
+pub struct Sim<'a> {
+    pub(crate) params: Params,
+    pub(crate) grid: CellGrid,
+    pub(crate) s: Slices<'a>,
+    pub(crate) n: usize,
+    pub(crate) nb: usize,
+    pub(crate) nc: usize,
+    pub(crate) step: u64,
+}
+
+impl<'a> Sim<'a> {
+    fn initial_forces(&mut self) -> Result<(), crate::StepError> {
+        let s = &mut self.s;
+        let st = State {
+            id: &s.id[..self.n],
+            kind: &s.kind[..self.n],
+            pos: &s.pos[..self.n],
+            vel: &s.vel[..self.n],
+            bonds: &s.bonds[..self.nb],
+        };
+        let mut w = Work {
+            force: s.force,
+            dens: s.dens,
+            inv_d: s.inv_d,
+            pterm: s.pterm,
+            cell_of: s.cell_of,
+            order: s.order,
+            cell_start: s.cell_start,
+        };
+        sdpd::forces(&self.params, &self.grid, st, &mut w, self.step)
+    }
+
+    /// Recompute densities (and the cell list) for the current positions.
+    pub(crate) fn refresh_density(&mut self) -> Result<(), crate::StepError> {
+        let s = &mut self.s;
+        let st = State {
+            id: &s.id[..self.n],
+            kind: &s.kind[..self.n],
+            pos: &s.pos[..self.n],
+            vel: &s.vel[..self.n],
+            bonds: &s.bonds[..self.nb],
+        };
+        let mut w = Work {
+            force: s.force_next,
+            dens: s.dens,
+            inv_d: s.inv_d,
+            pterm: s.pterm,
+            cell_of: s.cell_of,
+            order: s.order,
+            cell_start: s.cell_start,
+        };
+        sdpd::density(&self.params, &self.grid, st, &mut w, self.step)
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// Replace the parameters of a running simulation (temperature, viscosity, body
+    /// force, time step, noise, ...). The dimension, box and cell grid must stay the
+    /// same and every kind in use must keep a mass; forces are recomputed at the
+    /// current step with the new parameters.
+    pub fn set_params(&mut self, params: Params) -> Result<(), BuildError> {
+        let (old, new) = (self.params.config(), params.config());
+        if new.dim != old.dim || new.box_len != old.box_len || params.grid() != self.grid {
+            return Err(BuildError::Param(crate::ParamError::OutOfRange {
+                field: "support",
+                value: new.support as f64,
+                allowed: "the same dimension, box and cell grid as the running simulation",
+            }));
+        }
+        for i in 0..self.n {
+            if self.s.kind[i] >= new.kinds {
+                return Err(BuildError::UnknownKind {
+                    id: self.s.id[i],
+                    kind: self.s.kind[i],
+                });
+            }
+        }
+        let keep = self.params;
+        self.params = params;
+        if let Err(e) = self.initial_forces() {
+            self.params = keep;
+            self.initial_forces()?;
+            return Err(e.into());
+        }
+        Ok(())
+    }
+
+    /// The cell grid.
+    pub fn grid(&self) -> &CellGrid {
+        &self.grid
+    }
+
+    /// Steps taken (the step counter of the current state).
+    pub fn step_count(&self) -> u64 {
+        self.step
+    }
+
+    /// Simulation time `step * dt`.
+    pub fn time(&self) -> Real {
+        self.step as Real * self.params.config().dt
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// Whether the simulation holds no particle.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// Particle ids, increasing.
+    pub fn ids(&self) -> &[u32] {
+        &self.s.id[..self.n]
+    }
+
+    /// Particle kinds.
+    pub fn kinds(&self) -> &[u8] {
+        &self.s.kind[..self.n]
+    }
+
+    /// Positions, inside `[0, L)` per axis.
+    pub fn positions(&self) -> &[Vec3] {
+        &self.s.pos[..self.n]
+    }
+
+    /// Velocities.
+    pub fn velocities(&self) -> &[Vec3] {
+        &self.s.vel[..self.n]
+    }
+
+    /// Total forces of the current state (what a checkpoint must save).
+    pub fn forces(&self) -> &[Vec3] {
+        &self.s.force[..self.n]
+    }
+
+    /// Number densities `d_i` of the current state.
+    pub fn densities(&self) -> &[Real] {
+        &self.s.dens[..self.n]
+    }
+
+    /// Bonds, as storage indices.
+    pub fn bonds(&self) -> &[Bond] {
+        &self.s.bonds[..self.nb]
+    }
+
+    /// Chains, as storage index of the first bead and length.
+    pub fn chains(&self) -> &[Chain] {
+        &self.s.chains[..self.nc]
+    }
+
+    /// Mass of particle `i`.
+    #[inline]
+    pub fn mass(&self, i: usize) -> Real {
+        self.params.config().masses[self.s.kind[i] as usize]
+    }
+
+    /// Largest speed of any particle.
+    pub fn max_speed(&self) -> Real {
+        let mut v2: Real = 0.0;
+        for v in self.velocities() {
+            v2 = math::max(v2, v.norm_squared());
+        }
+        math::sqrt(v2)
+    }
+
+    /// Longest bond length.
+    pub fn max_bond_length(&self) -> Real {
+        let len = self.params.config().box_len;
+        let pos = self.positions();
+        let mut r2: Real = 0.0;
+        for b in self.bonds() {
+            r2 = math::max(
+                r2,
+                min_image(pos[b.a as usize] - pos[b.b as usize], &len).norm_squared(),
+            );
+        }
+        math::sqrt(r2)
+    }
+
+    /// The 64-bit state hash (see [`crate::hash`]).
+    pub fn state_hash(&self) -> u64 {
+        crate::hash::state_hash(self.step, self.ids(), self.positions(), self.velocities())
+    }
+}

@@ -1,0 +1,176 @@
+//! Fixed-capacity storage: either owned const-generic arrays ([`Owned`], usable in
+//! a `static`) or slices the caller hands in ([`Slices`], sized from the scene).
+//!
+//! The engine works on [`Slices`] only, so its code is not monomorphised per
+//! capacity. Per particle it holds id, kind, two positions, two velocities and two
+//! forces (the current state and the one being computed, swapped when a step
+//! succeeds, so a failed step leaves the last good state), number density, `1/d`,
+//! `p/d^2`, a cell index and a slot of the cell order: 181 bytes in f64, 97 in f32.
+
+use crate::fene::Bond;
+use crate::{Real, Vec3};
+
+/// A chain: `len` beads with consecutive ids starting at `first`, bonded in order.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Chain {
+    /// Id of the first bead (after building: its storage index).
+    pub first: u32,
+    /// Number of beads.
+    pub len: u32,
+}
+
+/// Capacities of a simulation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Sizes {
+    /// Particles.
+    pub particles: usize,
+    /// Cells of the grid (see [`crate::Params::cells`]).
+    pub cells: usize,
+    /// Bonds.
+    pub bonds: usize,
+    /// Chains.
+    pub chains: usize,
+}
+
+impl Sizes {
+    /// Bytes of storage these capacities need.
+    pub const fn bytes(&self) -> usize {
+        self.particles * BYTES_PER_PARTICLE
+            + self.cells * 4
+            + self.bonds * core::mem::size_of::<Bond>()
+            + self.chains * core::mem::size_of::<Chain>()
+    }
+}
+
+/// Storage bytes per particle.
+pub const BYTES_PER_PARTICLE: usize =
+    4 + 1 + 6 * core::mem::size_of::<Vec3>() + 3 * core::mem::size_of::<Real>() + 4 + 4;
+
+/// Storage the caller hands in. Every per-particle slice has the same length, the
+/// particle capacity.
+#[derive(Debug)]
+#[allow(missing_docs)]
+pub struct Slices<'a> {
+    pub id: &'a mut [u32],
+    pub kind: &'a mut [u8],
+    pub pos: &'a mut [Vec3],
+    pub pos_next: &'a mut [Vec3],
+    pub vel: &'a mut [Vec3],
+    pub vel_next: &'a mut [Vec3],
+    pub force: &'a mut [Vec3],
+    pub force_next: &'a mut [Vec3],
+    pub dens: &'a mut [Real],
+    pub inv_d: &'a mut [Real],
+    pub pterm: &'a mut [Real],
+    pub cell_of: &'a mut [u32],
+    pub order: &'a mut [u32],
+    /// One entry per cell.
+    pub cell_start: &'a mut [u32],
+    pub bonds: &'a mut [Bond],
+    pub chains: &'a mut [Chain],
+}
+
+impl Slices<'_> {
+    /// The capacities these slices provide.
+    pub fn sizes(&self) -> Sizes {
+        Sizes {
+            particles: self.id.len(),
+            cells: self.cell_start.len(),
+            bonds: self.bonds.len(),
+            chains: self.chains.len(),
+        }
+    }
+
+    /// The first per-particle slice whose length differs from `id`'s, if any.
+    pub(crate) fn mismatch(&self) -> Option<(&'static str, usize)> {
+        let n = self.id.len();
+        let lens = [
+            ("kind", self.kind.len()),
+            ("pos", self.pos.len()),
+            ("pos_next", self.pos_next.len()),
+            ("vel", self.vel.len()),
+            ("vel_next", self.vel_next.len()),
+            ("force", self.force.len()),
+            ("force_next", self.force_next.len()),
+            ("dens", self.dens.len()),
+            ("inv_d", self.inv_d.len()),
+            ("pterm", self.pterm.len()),
+            ("cell_of", self.cell_of.len()),
+            ("order", self.order.len()),
+        ];
+        lens.into_iter().find(|&(_, l)| l != n)
+    }
+}
+
+const ZERO: Vec3 = Vec3::new(0.0, 0.0, 0.0);
+
+/// Owned storage for `N` particles, `C` cells, `B` bonds and `K` chains. `new` is a
+/// `const fn`, so it can initialise a `static` (nothing large on the stack).
+#[derive(Debug)]
+pub struct Owned<const N: usize, const C: usize, const B: usize, const K: usize> {
+    id: [u32; N],
+    kind: [u8; N],
+    pos: [[Vec3; N]; 2],
+    vel: [[Vec3; N]; 2],
+    force: [[Vec3; N]; 2],
+    dens: [Real; N],
+    inv_d: [Real; N],
+    pterm: [Real; N],
+    cell_of: [u32; N],
+    order: [u32; N],
+    cell_start: [u32; C],
+    bonds: [Bond; B],
+    chains: [Chain; K],
+}
+
+impl<const N: usize, const C: usize, const B: usize, const K: usize> Default for Owned<N, C, B, K> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<const N: usize, const C: usize, const B: usize, const K: usize> Owned<N, C, B, K> {
+    /// Zeroed storage.
+    pub const fn new() -> Self {
+        Owned {
+            id: [0; N],
+            kind: [0; N],
+            pos: [[ZERO; N]; 2],
+            vel: [[ZERO; N]; 2],
+            force: [[ZERO; N]; 2],
+            dens: [0.0; N],
+            inv_d: [0.0; N],
+            pterm: [0.0; N],
+            cell_of: [0; N],
+            order: [0; N],
+            cell_start: [0; C],
+            bonds: [Bond { a: 0, b: 0 }; B],
+            chains: [Chain { first: 0, len: 0 }; K],
+        }
+    }
+
+    /// Borrow as slices for [`crate::Builder::new`].
+    pub fn slices(&mut self) -> Slices<'_> {
+        let [pos, pos_next] = &mut self.pos;
+        let [vel, vel_next] = &mut self.vel;
+        let [force, force_next] = &mut self.force;
+        Slices {
+            id: &mut self.id,
+            kind: &mut self.kind,
+            pos,
+            pos_next,
+            vel,
+            vel_next,
+            force,
+            force_next,
+            dens: &mut self.dens,
+            inv_d: &mut self.inv_d,
+            pterm: &mut self.pterm,
+            cell_of: &mut self.cell_of,
+            order: &mut self.order,
+            cell_start: &mut self.cell_start,
+            bonds: &mut self.bonds,
+            chains: &mut self.chains,
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! Examples and benchmarks of sdpd live in `examples/`.

@@ -1,0 +1,62 @@
+//! The std frontend of sdpd: heap storage sized from the scene, and (later) scene
+//! files, MCAP traces and checkpoints. No physics lives here.
+
+use sdpd::{Real, Sizes, Slices, Vec3, fene::Bond, storage::Chain};
+
+/// Heap storage of the core's per-particle arrays, sized at run time.
+#[derive(Debug, Default)]
+pub struct HeapStore {
+    id: Vec<u32>,
+    kind: Vec<u8>,
+    vecs: [Vec<Vec3>; 6],
+    reals: [Vec<Real>; 3],
+    cell_of: Vec<u32>,
+    order: Vec<u32>,
+    cell_start: Vec<u32>,
+    bonds: Vec<Bond>,
+    chains: Vec<Chain>,
+}
+
+impl HeapStore {
+    /// Storage for the given capacities.
+    pub fn new(s: Sizes) -> Self {
+        let n = s.particles;
+        let v = || vec![Vec3::zeros(); n];
+        let r = || vec![0.0; n];
+        HeapStore {
+            id: vec![0; n],
+            kind: vec![0; n],
+            vecs: [v(), v(), v(), v(), v(), v()],
+            reals: [r(), r(), r()],
+            cell_of: vec![0; n],
+            order: vec![0; n],
+            cell_start: vec![0; s.cells],
+            bonds: vec![Bond::default(); s.bonds],
+            chains: vec![Chain::default(); s.chains],
+        }
+    }
+
+    /// Borrow as the core's slices.
+    pub fn slices(&mut self) -> Slices<'_> {
+        let [pos, pos_next, vel, vel_next, force, force_next] = &mut self.vecs;
+        let [dens, inv_d, pterm] = &mut self.reals;
+        Slices {
+            id: &mut self.id,
+            kind: &mut self.kind,
+            pos,
+            pos_next,
+            vel,
+            vel_next,
+            force,
+            force_next,
+            dens,
+            inv_d,
+            pterm,
+            cell_of: &mut self.cell_of,
+            order: &mut self.order,
+            cell_start: &mut self.cell_start,
+            bonds: &mut self.bonds,
+            chains: &mut self.chains,
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! The sdpd core for the browser (filled by the browser-demo work).
