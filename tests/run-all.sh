@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Install everything the tests need on a fresh Debian machine with rustup, then run
+# every test: formatting, lints, the static determinism checks, the workspace tests
+# in f64, f32 and f32+micromath, the Cortex-M build, and the cross-target suites.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+
+step() { printf '\n== %s\n' "$*"; }
+
+step "install toolchain targets and packages"
+bash tests/ci/install.sh
+
+step "format"
+cargo fmt --all --check
+
+step "clippy (banned float methods: clippy.toml)"
+cargo clippy --workspace --all-targets --locked -- -D warnings
+
+step "static determinism checks"
+bash tests/ci/static-checks.sh
+
+step "core alone for thumbv7em (no std can leak in)"
+cargo build -p sdpd --locked --target thumbv7em-none-eabihf
+cargo build -p sdpd --locked --target thumbv7em-none-eabihf --features micromath
+
+step "workspace tests, f64 (release: the physics tests need it)"
+cargo test --workspace --release --locked
+
+step "core and validation tests, f32"
+cargo test --release --locked -p sdpd -p sdpd-tests --features sdpd/f32
+
+step "core and validation tests, f32 + micromath"
+cargo test --release --locked -p sdpd -p sdpd-tests --features sdpd/micromath
+
+for suite in tests/ci/suite-*.sh; do
+  [ -e "$suite" ] || continue
+  step "suite ${suite#tests/ci/suite-}"
+  bash "$suite"
+done
+
+step "all suites passed"
