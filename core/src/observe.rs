@@ -150,3 +150,80 @@ pub fn chain_shape(sim: &Sim<'_>, c: usize) -> ChainShape {
         com: origin + mean,
     }
 }
+
+/// One slab of a profile along `y`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Slab {
+    /// Slab centre.
+    pub y: Real,
+    /// Mean `v_x` of the particles in the slab (0 when empty).
+    pub vx: Real,
+    /// Particles in the slab.
+    pub count: u32,
+    /// Number density of each kind (particles per unit volume; per unit area in 2D).
+    pub density: [Real; crate::MAX_KINDS],
+}
+
+/// Fill `slabs` (equal widths across `[0, Ly)`) with the current profile of mean
+/// `v_x` and number density per kind.
+pub fn profile(sim: &Sim<'_>, slabs: &mut [Slab]) {
+    let ns = slabs.len();
+    if ns == 0 {
+        return;
+    }
+    let cfg = sim.params().config();
+    let ly = cfg.box_len[1];
+    let w = ly / ns as Real;
+    let mut vol = cfg.box_len[0] * w;
+    if cfg.dim == 3 {
+        vol *= cfg.box_len[2];
+    }
+    for (k, s) in slabs.iter_mut().enumerate() {
+        *s = Slab { y: (k as Real + 0.5) * w, ..Slab::default() };
+    }
+    for (i, (p, v)) in sim.positions().iter().zip(sim.velocities()).enumerate() {
+        let mut k = (p.y / w) as usize;
+        if k >= ns {
+            k = ns - 1;
+        }
+        let s = &mut slabs[k];
+        s.vx += v.x;
+        s.count += 1;
+        s.density[sim.kinds()[i] as usize] += 1.0;
+    }
+    for s in slabs.iter_mut() {
+        if s.count > 0 {
+            s.vx /= s.count as Real;
+        }
+        for d in &mut s.density {
+            *d /= vol;
+        }
+    }
+}
+
+/// The Newtonian reverse-Poiseuille profile at `y` for viscosity `eta` and mass
+/// density `rho`: `v_x = (rho g / 2 eta) y (L/2 - y)` on `[0, L/2]`, mirrored with the
+/// opposite sign on `[L/2, L]`; `v_max = rho g L^2 / (32 eta)`.
+///
+/// ```
+/// let v = sdpd::observe::rpf_vx(1.0, 2.0, 1.0, 8.0, 2.0);
+/// assert_eq!(v, 1.0 * 1.0 / 4.0 * 2.0 * 2.0); // rho g / (2 eta) * y (L/2 - y)
+/// assert_eq!(sdpd::observe::rpf_vx(1.0, 2.0, 1.0, 8.0, 6.0), -v);
+/// ```
+pub fn rpf_vx(rho: Real, g: Real, eta: Real, l: Real, y: Real) -> Real {
+    let a = rho * g / (2.0 * eta);
+    let h = 0.5 * l;
+    if y <= h { a * y * (h - y) } else { -a * (y - h) * (l - y) }
+}
+
+/// [`rpf_vx`] for the parameters of a scene (`rho = rho0`, `L = Ly`); zero without
+/// a reverse-Poiseuille body force or with zero viscosity.
+pub fn rpf_newtonian_vx(params: &crate::Params, y: Real) -> Real {
+    let c = params.config();
+    match c.body {
+        crate::BodyForce::ReversePoiseuille { g } if c.eta > 0.0 => {
+            rpf_vx(c.eos.rho0, g, c.eta, c.box_len[1], y)
+        }
+        _ => 0.0,
+    }
+}
