@@ -207,7 +207,7 @@ pub fn profile(sim: &Sim<'_>, slabs: &mut [Slab]) {
 ///
 /// ```
 /// let v = sdpd::observe::rpf_vx(1.0, 2.0, 1.0, 8.0, 2.0);
-/// assert_eq!(v, 1.0 * 1.0 / 4.0 * 2.0 * 2.0); // rho g / (2 eta) * y (L/2 - y)
+/// assert_eq!(v, 4.0); // rho g / (2 eta) * y (L/2 - y) = 1 * 2 * 2
 /// assert_eq!(sdpd::observe::rpf_vx(1.0, 2.0, 1.0, 8.0, 6.0), -v);
 /// ```
 pub fn rpf_vx(rho: Real, g: Real, eta: Real, l: Real, y: Real) -> Real {
