@@ -200,6 +200,40 @@ const SQRT3: Real = 1.732_050_807_568_877_2;
 #[cfg(feature = "f32")]
 const SQRT3: Real = 1.732_050_8;
 
+/// The shape of one variant's pair noise in `dim` dimensions, ready to sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shape {
+    dim: u8,
+    sa: Real,
+    sab: Real,
+    central: bool,
+}
+
+impl Shape {
+    /// The shape of `variant` in `dim` dimensions (see [`NoiseVariant::covariance_shape`]).
+    pub fn new(variant: NoiseVariant, dim: u8) -> Self {
+        let (a, ab) = variant.covariance_shape(dim);
+        Shape {
+            dim,
+            sa: math::sqrt(a),
+            sab: math::sqrt(ab),
+            central: matches!(variant, NoiseVariant::Central),
+        }
+    }
+
+    /// One pair's dimensionless random vector: covariance `alpha I + beta e e^T`
+    /// (one normal along `e` for `central`, `dim` normals otherwise). The impulse on the
+    /// lower id is this times `sqrt(2 kT gamma dt)` with the variant's `gamma`.
+    #[inline(always)]
+    pub fn sample(&self, s: &mut Stream, e: &Vec3) -> Vec3 {
+        if self.central {
+            e * s.normal()
+        } else {
+            shaped(&s.normal_vec(self.dim), e, self.sa, self.sab)
+        }
+    }
+}
+
 /// Sample a vector of covariance `alpha I + beta e e^T` from iid deviates `g`:
 /// `sqrt(alpha) g + (sqrt(alpha + beta) - sqrt(alpha)) (g.e) e`, written with
 /// `sa = sqrt(alpha)` and `sab = sqrt(alpha + beta)` precomputed. `e` must be a unit

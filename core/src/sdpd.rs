@@ -21,7 +21,7 @@
 use crate::cells::{CellGrid, min_image};
 use crate::error::{Quantity, StepError};
 use crate::fene::Bond;
-use crate::noise::{NoiseVariant, Stream, TAG_PAIR, shaped};
+use crate::noise::{NoiseVariant, Shape, Stream, TAG_PAIR};
 use crate::params::{BodyForce, Params};
 use crate::{Real, Vec3, math};
 
@@ -164,8 +164,7 @@ fn pairs<const FRICTION: u8, const NOISE: bool>(
     let er_a = 2.0 * eta * (dimr + 2.0) / (dimr + 3.0);
     let central_b = (dimr + 2.0) * eta;
     // Noise amplitude: sqrt(2 kT gamma / dt) times the covariance shape.
-    let (alpha, alpha_beta) = cfg.noise.covariance_shape(dim);
-    let (sa, sab) = (math::sqrt(alpha), math::sqrt(alpha_beta));
+    let shape = Shape::new(cfg.noise, dim);
     let two_kt_dt = 2.0 * cfg.kt / cfg.dt;
     let seed = cfg.seed;
     let normals = cfg.normals;
@@ -204,13 +203,7 @@ fn pairs<const FRICTION: u8, const NOISE: bool>(
                 let (a, b) = (st.id[i], st.id[j]);
                 let (lo, hi, sgn) = if a < b { (a, b, 1.0) } else { (b, a, -1.0) };
                 let mut s = Stream::new(seed, TAG_PAIR, step, lo, hi, normals);
-                let amp = sgn * math::sqrt(two_kt_dt * gamma);
-                if FRICTION == CENTRAL {
-                    fij += e * (amp * s.normal());
-                } else {
-                    let g = s.normal_vec(dim);
-                    fij += shaped(&g, &e, sa, sab) * amp;
-                }
+                fij += shape.sample(&mut s, &e) * (sgn * math::sqrt(two_kt_dt * gamma));
             }
             force[i] += fij;
             force[j] -= fij;
