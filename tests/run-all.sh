@@ -28,10 +28,10 @@ step "workspace tests, f64 (release: the physics tests need it)"
 cargo test --workspace --release --locked
 
 step "core and validation tests, f32"
-cargo test --release --locked -p sdpd -p sdpd-tests --features sdpd/f32
+cargo test --release --locked -p sdpd -p sdpd-tests --features f32
 
 step "core and validation tests, f32 + micromath"
-cargo test --release --locked -p sdpd -p sdpd-tests --features sdpd/micromath
+cargo test --release --locked -p sdpd -p sdpd-tests --features micromath
 
 for suite in tests/ci/suite-*.sh; do
   [ -e "$suite" ] || continue

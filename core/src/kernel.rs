@@ -7,7 +7,7 @@
 //! | kernel | `W(q)`, `q = r/h_k` | `h_k` | 3D norm | 2D norm |
 //! |---|---|---|---|---|
 //! | Lucy | `(1+3q)(1-q)^3` | `h` | `105/(16 pi h^3)` | `5/(pi h^2)` |
-//! | quintic | `(3-q)^5 - 6(2-q)^5 + 15(1-q)^5` (pieces) | `h/3` | `3/(359 pi h_k^3)` | `7/(478 pi h_k^2)` |
+//! | quintic | `(3-q)^5 - 6(2-q)^5 + 15(1-q)^5` (pieces) | `h/3` | `1/(120 pi h_k^3)` | `7/(478 pi h_k^2)` |
 //! | Wendland C2 | `(1-q)^4 (1+4q)` | `h` | `21/(2 pi h^3)` | `7/(pi h^2)` |
 
 use crate::{Real, math};
@@ -79,7 +79,7 @@ impl Kernel {
             (KernelKind::Lucy, 2) => 5.0 / pi,
             (KernelKind::Lucy, _) => 105.0 / (16.0 * pi),
             (KernelKind::Quintic, 2) => 7.0 / (478.0 * pi),
-            (KernelKind::Quintic, _) => 3.0 / (359.0 * pi),
+            (KernelKind::Quintic, _) => 1.0 / (120.0 * pi),
             (KernelKind::WendlandC2, 2) => 7.0 / pi,
             (KernelKind::WendlandC2, _) => 21.0 / (2.0 * pi),
         };
