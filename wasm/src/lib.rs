@@ -1,1 +1,467 @@
-//! The sdpd core for the browser (filled by the browser-demo work).
+//! The sdpd core in the browser: raw `extern "C"` exports over one fixed-capacity
+//! simulation held in a `static`, for `wasm32-unknown-unknown` built with plain
+//! cargo (no bindings generator).
+//!
+//! Conventions of the exports:
+//! - Calls that can fail return an `i32` code: 0 for success, otherwise
+//!   [`demo::Fail::code`]; the one-line message is then at
+//!   `sdpd_message_ptr()`/`sdpd_message_len()` (UTF-8). A failed call leaves the
+//!   previous simulation running (a failed step keeps the last good state).
+//! - Arrays are read in place through typed-array views of the wasm memory: the
+//!   `*_ptr` exports give byte addresses, the lengths come from `sdpd_len`,
+//!   `sdpd_bond_count` and so on. Positions move between two buffers at every
+//!   step, so a view must be made again after each step (and after memory growth).
+//! - Text results (names, the hex hash) go to `sdpd_text_ptr()`/`sdpd_text_len()`.
+//!
+//! The page is single-threaded: every `static mut` is reached only through these
+//! exports, one call at a time.
+
+pub mod demo;
+
+use core::ptr::addr_of_mut;
+use demo::{Buf, Change, Fail};
+use sdpd::observe::{self, Slab};
+use sdpd::preset::Scene;
+use sdpd::{Owned, Real, Sim, Sizes};
+
+/// Particle capacity: the largest browser preset (`chain-3d`, 14^3 = 2744) and headroom.
+pub const MAX_PARTICLES: usize = 3072;
+/// Cell capacity (the presets need at most 136).
+pub const MAX_CELLS: usize = 512;
+/// Bond capacity: enough for any chain length that fits the lattice.
+pub const MAX_BONDS: usize = MAX_PARTICLES;
+/// Chain capacity: a melt of chains of 3 beads, or more of shorter ones.
+pub const MAX_CHAINS: usize = 1024;
+/// Most profile slabs.
+pub const MAX_SLABS: usize = 128;
+/// Numbers per profile slab: `y`, mean `v_x`, Newtonian `v_x(y)`, particle count,
+/// number density of kind 0 (solvent) and kind 1 (beads).
+pub const PROFILE_COLUMNS: usize = 6;
+
+/// Layout of the observables array filled by [`sdpd_observe`].
+pub mod stat {
+    /// Step counter.
+    pub const STEP: usize = 0;
+    /// Time `step * dt`.
+    pub const TIME: usize = 1;
+    /// Particles.
+    pub const PARTICLES: usize = 2;
+    /// Kinetic temperature along x, y, z (three entries).
+    pub const TEMPERATURE: usize = 3;
+    /// Mean kinetic temperature over the dimensions.
+    pub const TEMPERATURE_MEAN: usize = 6;
+    /// Root mean square radius of gyration over the chains (0 without chains).
+    pub const RG_RMS: usize = 7;
+    /// Time step.
+    pub const DT: usize = 8;
+    /// The binding stability limit of the time step now.
+    pub const DT_LIMIT: usize = 9;
+    /// Which limit binds: 0 sound, 1 viscous, 2 body force, 3 FENE.
+    pub const DT_LIMIT_KIND: usize = 10;
+    /// Largest bond stretch `r / R0`.
+    pub const MAX_STRETCH: usize = 11;
+    /// Mean number density.
+    pub const DENSITY_MEAN: usize = 12;
+    /// Chains.
+    pub const CHAINS: usize = 13;
+    /// Bonds.
+    pub const BONDS: usize = 14;
+    /// Dimension.
+    pub const DIM: usize = 15;
+    /// Box lengths (three entries).
+    pub const BOX: usize = 16;
+    /// Kinetic energy.
+    pub const KINETIC_ENERGY: usize = 19;
+    /// Number of entries.
+    pub const LEN: usize = 20;
+}
+
+static mut STORE: Owned<MAX_PARTICLES, MAX_CELLS, MAX_BONDS, MAX_CHAINS> = Owned::new();
+static mut SIM: Option<Sim<'static>> = None;
+static mut SCENE: Scene = sdpd::preset::PRESETS[0];
+static mut PRESET: u32 = 0;
+static mut MESSAGE: Buf<512> = Buf::new();
+static mut TEXT: Buf<512> = Buf::new();
+static mut BONDS: [u32; 2 * MAX_BONDS] = [0; 2 * MAX_BONDS];
+static mut STATS: [f64; stat::LEN] = [0.0; stat::LEN];
+static mut RG: [f64; MAX_CHAINS] = [0.0; MAX_CHAINS];
+static mut SLABS: [Slab; MAX_SLABS] = [Slab {
+    y: 0.0,
+    vx: 0.0,
+    count: 0,
+    density: [0.0; sdpd::MAX_KINDS],
+}; MAX_SLABS];
+static mut PROFILE: [f64; PROFILE_COLUMNS * MAX_SLABS] = [0.0; PROFILE_COLUMNS * MAX_SLABS];
+
+// SAFETY (for every accessor below): the module runs on one thread and each export
+// runs to completion before the next, so at most one reference to each static is
+// live at a time; `STORE` is borrowed only by the simulation in `SIM`, and only
+// after the previous simulation (and its borrow) was dropped.
+fn sim_slot() -> &'static mut Option<Sim<'static>> {
+    unsafe { &mut *addr_of_mut!(SIM) }
+}
+
+fn scene() -> &'static mut Scene {
+    unsafe { &mut *addr_of_mut!(SCENE) }
+}
+
+fn message() -> &'static mut Buf<512> {
+    unsafe { &mut *addr_of_mut!(MESSAGE) }
+}
+
+fn text() -> &'static mut Buf<512> {
+    unsafe { &mut *addr_of_mut!(TEXT) }
+}
+
+fn capacity() -> Sizes {
+    Sizes {
+        particles: MAX_PARTICLES,
+        cells: MAX_CELLS,
+        bonds: MAX_BONDS,
+        chains: MAX_CHAINS,
+    }
+}
+
+/// Report the outcome of a call: 0, or the error code with its message stored.
+fn report(r: Result<(), Fail>) -> i32 {
+    match r {
+        Ok(()) => {
+            message().clear();
+            0
+        }
+        Err(e) => {
+            message().set(format_args!("{e}"));
+            e.code()
+        }
+    }
+}
+
+/// Drop the running simulation and build `next` in the static storage.
+fn build(next: &Scene) -> Result<(), Fail> {
+    demo::check_scene(next, capacity())?;
+    let slot = sim_slot();
+    *slot = None;
+    // SAFETY: see above; the previous borrow of STORE ended with `*slot = None`.
+    let store = unsafe { &mut *addr_of_mut!(STORE) };
+    let sim = next.build(store.slices())?;
+    let bonds = unsafe { &mut *addr_of_mut!(BONDS) };
+    for (k, b) in sim.bonds().iter().enumerate() {
+        bonds[2 * k] = b.a;
+        bonds[2 * k + 1] = b.b;
+    }
+    *slot = Some(sim);
+    *scene() = *next;
+    Ok(())
+}
+
+/// Build `next`; when that fails after the old simulation was dropped, rebuild the
+/// old scene (from step 0) so the page always has a simulation.
+fn build_or_restore(next: &Scene) -> Result<(), Fail> {
+    let old = *scene();
+    let had = sim_slot().is_some();
+    match build(next) {
+        Ok(()) => Ok(()),
+        Err(e) => {
+            if had && sim_slot().is_none() {
+                let _ = build(&old);
+            }
+            Err(e)
+        }
+    }
+}
+
+/// Number of browser presets.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_preset_count() -> u32 {
+    demo::BROWSER_PRESETS.len() as u32
+}
+
+/// Write the name of browser preset `i` to the text buffer; its length (0 if none).
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_preset_name(i: u32) -> u32 {
+    let name = demo::BROWSER_PRESETS.get(i as usize).copied().unwrap_or("");
+    text().set(format_args!("{name}")) as u32
+}
+
+/// Write the one-line description of browser preset `i` to the text buffer.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_preset_about(i: u32) -> u32 {
+    let about = demo::BROWSER_PRESETS
+        .get(i as usize)
+        .and_then(|n| sdpd::preset::find(n))
+        .map_or("", |s| s.about);
+    text().set(format_args!("{about}")) as u32
+}
+
+/// Index of the running browser preset.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_preset_index() -> u32 {
+    unsafe { *addr_of_mut!(PRESET) }
+}
+
+/// Build browser preset `preset` exactly as the core defines it, with `seed`
+/// (negative: the preset's own seed). Clears every earlier control change.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_init(preset: u32, seed: f64) -> i32 {
+    report(demo::browser_scene(preset, seed).and_then(|s| {
+        build_or_restore(&s)?;
+        unsafe { *addr_of_mut!(PRESET) = preset };
+        Ok(())
+    }))
+}
+
+/// Rebuild the current scene (the preset with the controls changed so far) at step 0.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_reset() -> i32 {
+    let s = *scene();
+    report(build_or_restore(&s))
+}
+
+/// Advance `n` steps; stops at the first failed step (the last good state is kept).
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_step(n: u32) -> i32 {
+    report(match sim_slot() {
+        Some(sim) => sim.run(n as u64).map_err(Fail::from),
+        None => Err(Fail::NoSim),
+    })
+}
+
+/// Set control `param` (see the `P_*` constants of [`demo`]) to `value`: running
+/// parameters go through `Sim::set_params`, chain length and seed rebuild the scene.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_set(param: u32, value: f64) -> i32 {
+    let sc = *scene();
+    let r = demo::change(&sc, sim_slot().as_ref(), param, value).and_then(|c| match c {
+        Change::Params(cfg) => {
+            let p = sdpd::Params::new(&cfg)?;
+            if let Some(sim) = sim_slot() {
+                sim.set_params(p)?;
+            }
+            scene().config = cfg;
+            Ok(())
+        }
+        Change::Rebuild(next) => build_or_restore(&next),
+    });
+    report(r)
+}
+
+/// The current value of control `param` (NaN for an unknown control).
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_get(param: u32) -> f64 {
+    demo::get(scene(), sim_slot().as_ref(), param)
+}
+
+/// Write the name of choice `i` of a choice control to the text buffer; its length
+/// (0 when there is no such choice).
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_choice_name(param: u32, i: u32) -> u32 {
+    let name = demo::choice_name(param, i).unwrap_or("");
+    text().set(format_args!("{name}")) as u32
+}
+
+/// The page's capacity: 0 particles, 1 cells, 2 bonds, 3 chains.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_capacity(what: u32) -> u32 {
+    let c = capacity();
+    [c.particles, c.cells, c.bonds, c.chains]
+        .get(what as usize)
+        .copied()
+        .unwrap_or(0) as u32
+}
+
+/// Address of the last error message.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_message_ptr() -> *const u8 {
+    message().bytes().as_ptr()
+}
+
+/// Length of the last error message in bytes (0 after a successful call).
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_message_len() -> u32 {
+    message().bytes().len() as u32
+}
+
+/// Address of the text buffer.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_text_ptr() -> *const u8 {
+    text().bytes().as_ptr()
+}
+
+/// Length of the text buffer's content.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_text_len() -> u32 {
+    text().bytes().len() as u32
+}
+
+/// Bytes per real number in the arrays: 8 (f64) or 4 (f32 builds).
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_real_bytes() -> u32 {
+    core::mem::size_of::<Real>() as u32
+}
+
+/// Number of particles (0 without a simulation).
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_len() -> u32 {
+    sim_slot().as_ref().map_or(0, |s| s.len() as u32)
+}
+
+/// Dimension of the running scene.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_dim() -> u32 {
+    scene().config.dim as u32
+}
+
+/// Address of the positions: `3 * sdpd_len()` reals, x y z per particle in
+/// increasing id order. Changes at every step.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_positions_ptr() -> *const Real {
+    sim_slot()
+        .as_ref()
+        .map_or(core::ptr::null(), |s| s.positions().as_ptr() as *const Real)
+}
+
+/// Address of the velocities: `3 * sdpd_len()` reals. Changes at every step.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_velocities_ptr() -> *const Real {
+    sim_slot().as_ref().map_or(core::ptr::null(), |s| {
+        s.velocities().as_ptr() as *const Real
+    })
+}
+
+/// Address of the kinds: `sdpd_len()` bytes (0 solvent, 1 bead).
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_kinds_ptr() -> *const u8 {
+    sim_slot()
+        .as_ref()
+        .map_or(core::ptr::null(), |s| s.kinds().as_ptr())
+}
+
+/// Number of bonds.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_bond_count() -> u32 {
+    sim_slot().as_ref().map_or(0, |s| s.bonds().len() as u32)
+}
+
+/// Address of the bonds: `2 * sdpd_bond_count()` u32 particle indices, in pairs.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_bonds_ptr() -> *const u32 {
+    addr_of_mut!(BONDS) as *const u32
+}
+
+/// Number of chains.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_chain_count() -> u32 {
+    sim_slot().as_ref().map_or(0, |s| s.chains().len() as u32)
+}
+
+/// Compute the observables (layout: [`stat`]) and the radius of gyration of every
+/// chain (at `sdpd_rg_ptr()`); the address of the observables, null without a
+/// simulation.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_observe() -> *const f64 {
+    let Some(sim) = sim_slot().as_ref() else {
+        return core::ptr::null();
+    };
+    let st = unsafe { &mut *addr_of_mut!(STATS) };
+    let rg = unsafe { &mut *addr_of_mut!(RG) };
+    let cfg = sim.params().config();
+    let kin = observe::kinetic(sim);
+    let (name, limit) = demo::binding(sim);
+    st[stat::STEP] = sim.step_count() as f64;
+    st[stat::TIME] = sim.time() as f64;
+    st[stat::PARTICLES] = sim.len() as f64;
+    for a in 0..3 {
+        st[stat::TEMPERATURE + a] = kin.temperature[a] as f64;
+        st[stat::BOX + a] = cfg.box_len[a] as f64;
+    }
+    st[stat::TEMPERATURE_MEAN] = kin.mean_temperature(cfg.dim) as f64;
+    let mut rg2 = 0.0;
+    for c in 0..sim.chains().len() {
+        let s = observe::chain_shape(sim, c);
+        rg[c] = sdpd::math::sqrt(s.rg2) as f64;
+        rg2 += s.rg2 as f64;
+    }
+    let nc = sim.chains().len();
+    st[stat::RG_RMS] = if nc > 0 {
+        sdpd::math::sqrt((rg2 / nc as f64) as Real) as f64
+    } else {
+        0.0
+    };
+    st[stat::DT] = cfg.dt as f64;
+    st[stat::DT_LIMIT] = limit as f64;
+    st[stat::DT_LIMIT_KIND] = sdpd::Limits::NAMES
+        .iter()
+        .position(|&n| n == name)
+        .unwrap_or(0) as f64;
+    st[stat::MAX_STRETCH] = observe::max_stretch(sim) as f64;
+    st[stat::DENSITY_MEAN] = observe::density(sim).mean as f64;
+    st[stat::CHAINS] = nc as f64;
+    st[stat::BONDS] = sim.bonds().len() as f64;
+    st[stat::DIM] = cfg.dim as f64;
+    st[stat::KINETIC_ENERGY] = kin.energy as f64;
+    st.as_ptr()
+}
+
+/// Address of the radii of gyration, `sdpd_chain_count()` f64, after [`sdpd_observe`].
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_rg_ptr() -> *const f64 {
+    addr_of_mut!(RG) as *const f64
+}
+
+/// Fill the profile along y over `slabs` equal slabs (1 to [`MAX_SLABS`]):
+/// [`PROFILE_COLUMNS`] f64 per slab at `sdpd_profile_ptr()`. Returns 0 or an error code.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_profile(slabs: u32) -> i32 {
+    let r = (|| {
+        let sim = sim_slot().as_ref().ok_or(Fail::NoSim)?;
+        let n = slabs as usize;
+        if n == 0 || n > MAX_SLABS {
+            return Err(Fail::Range {
+                field: "slabs",
+                value: slabs as f64,
+                allowed: "1 to 128",
+            });
+        }
+        let all = unsafe { &mut *addr_of_mut!(SLABS) };
+        let sl = &mut all[..n];
+        let out = unsafe { &mut *addr_of_mut!(PROFILE) };
+        observe::profile(sim, sl);
+        for (k, s) in sl.iter().enumerate() {
+            let row = &mut out[PROFILE_COLUMNS * k..PROFILE_COLUMNS * (k + 1)];
+            row[0] = s.y as f64;
+            row[1] = s.vx as f64;
+            row[2] = observe::rpf_newtonian_vx(sim.params(), s.y) as f64;
+            row[3] = s.count as f64;
+            row[4] = s.density[0] as f64;
+            row[5] = s.density[1] as f64;
+        }
+        Ok(())
+    })();
+    report(r)
+}
+
+/// Address of the profile filled by [`sdpd_profile`].
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_profile_ptr() -> *const f64 {
+    addr_of_mut!(PROFILE) as *const f64
+}
+
+/// The state hash of the running simulation (0 without one).
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_hash() -> u64 {
+    sim_slot().as_ref().map_or(0, |s| s.state_hash())
+}
+
+/// Write the state hash as `0x` and 16 hex digits to the text buffer; its length.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_hash_hex() -> u32 {
+    let h = sdpd_hash();
+    text().set(format_args!("0x{h:016x}")) as u32
+}
+
+/// Write the name of the binding time-step limit to the text buffer; its length.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_binding_name() -> u32 {
+    let name = sim_slot().as_ref().map_or("", |s| demo::binding(s).0);
+    text().set(format_args!("{name}")) as u32
+}

@@ -1,0 +1,59 @@
+//! Native reference for the browser demo: build a preset exactly as the core
+//! defines it (optionally with another seed), run it, and print its state hash and
+//! the stepping speed.
+//!
+//! ```text
+//! cargo run --release -p sdpd-examples --example preset_hash -- NAME STEPS [SEED]
+//! ```
+//!
+//! prints `state-hash: 0x<16 hex>`, then `steps/s: <rate>` (stepping only, not
+//! building).
+
+use sdpd::preset;
+use sdpd_cli::HeapStore;
+use std::process::ExitCode;
+use std::time::Instant;
+
+const USAGE: &str = "usage: preset_hash NAME STEPS [SEED]";
+
+fn run(args: &[String]) -> Result<(), String> {
+    let [name, steps, rest @ ..] = args else {
+        return Err(USAGE.into());
+    };
+    if rest.len() > 1 {
+        return Err(USAGE.into());
+    }
+    let names: Vec<&str> = preset::PRESETS.iter().map(|s| s.name).collect();
+    let mut scene = *preset::find(name)
+        .ok_or_else(|| format!("preset = {name:?} is unknown: allowed {}", names.join(", ")))?;
+    let steps: u64 = steps
+        .parse()
+        .map_err(|_| format!("steps = {steps:?} is out of range: allowed an integer >= 0"))?;
+    if let Some(seed) = rest.first() {
+        scene.config.seed = seed.parse().map_err(|_| {
+            format!("seed = {seed:?} is out of range: allowed an integer 0 to 2^64-1")
+        })?;
+    }
+    let sizes = scene.sizes().map_err(|e| e.to_string())?;
+    let mut store = HeapStore::new(sizes);
+    let mut sim = scene.build(store.slices()).map_err(|e| e.to_string())?;
+    let t = Instant::now();
+    sim.run(steps).map_err(|e| e.to_string())?;
+    let secs = t.elapsed().as_secs_f64();
+    println!("state-hash: 0x{:016x}", sim.state_hash());
+    if steps > 0 && secs > 0.0 {
+        println!("steps/s: {:.1}", steps as f64 / secs);
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

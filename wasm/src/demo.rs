@@ -1,0 +1,415 @@
+//! The safe part of the browser demo: which presets it offers, how a control
+//! changes the scene or the running parameters, and the errors it reports. No
+//! physics here: every number goes through the core's `Config`, `Params`,
+//! `Scene` and `Sim`.
+
+use core::fmt::{self, Write};
+use sdpd::kernel::KernelKind;
+use sdpd::noise::{NoiseVariant, NormalMethod};
+use sdpd::preset::{self, Scene, SetupError};
+use sdpd::scene::Placement;
+use sdpd::{BodyForce, BuildError, Config, ParamError, Params, Real, Sim, Sizes, StepError};
+
+/// The presets the page offers, in the order of `sdpd_init`'s index.
+pub const BROWSER_PRESETS: [&str; 3] = ["rpf-2d", "chain-3d", "melt-2d"];
+
+/// Control: thermal energy `kT`.
+pub const P_KT: u32 = 0;
+/// Control: reverse-Poiseuille body-force amplitude `g` (0 with no body force).
+pub const P_G: u32 = 1;
+/// Control: shear viscosity `eta`.
+pub const P_ETA: u32 = 2;
+/// Control: time step as a fraction of the binding stability limit.
+pub const P_DT_FRACTION: u32 = 3;
+/// Control: noise variant, an index into `NoiseVariant::ALL`.
+pub const P_NOISE: u32 = 4;
+/// Control: kernel, an index into `KernelKind::ALL`.
+pub const P_KERNEL: u32 = 5;
+/// Control: speed-accuracy preset, an index into `NormalMethod::ALL`
+/// (0 Box-Muller normals: accurate; 1 uniform deviates of unit variance: fast).
+pub const P_NORMALS: u32 = 6;
+/// Control: beads per chain (rebuilds the scene).
+pub const P_BEADS: u32 = 7;
+/// Control: seed of every random stream (rebuilds the scene).
+pub const P_SEED: u32 = 8;
+/// Read-only: the time step.
+pub const P_DT: u32 = 9;
+/// Read-only: number of chains.
+pub const P_CHAINS: u32 = 10;
+
+/// Largest seed the page accepts (integers above 2^53 are not exact in JavaScript).
+pub const MAX_SEED: f64 = 9_007_199_254_740_992.0;
+
+/// Why a call failed. Each prints one line naming the field, value and allowed range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Fail {
+    /// An argument of the page outside its range.
+    Range {
+        /// The control.
+        field: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+    /// The core refused a parameter.
+    Param(ParamError),
+    /// The core could not set the scene up.
+    Setup(SetupError),
+    /// The scene does not fit the page's fixed storage.
+    Capacity {
+        /// "particles", "cells", "bonds" or "chains".
+        what: &'static str,
+        /// What the scene needs.
+        needed: usize,
+        /// What the page holds.
+        capacity: usize,
+    },
+    /// A time step failed; the last good state is kept.
+    Step(StepError),
+    /// No simulation yet (call `sdpd_init`).
+    NoSim,
+}
+
+impl Fail {
+    /// The error code returned to JavaScript (0 is success).
+    pub fn code(&self) -> i32 {
+        match self {
+            Fail::Range { .. } => 1,
+            Fail::Param(_) => 2,
+            Fail::Setup(_) => 3,
+            Fail::Capacity { .. } => 4,
+            Fail::Step(_) => 5,
+            Fail::NoSim => 6,
+        }
+    }
+}
+
+impl fmt::Display for Fail {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Fail::Range {
+                field,
+                value,
+                allowed,
+            } => write!(f, "{field} = {value} is out of range: allowed {allowed}"),
+            Fail::Param(e) => e.fmt(f),
+            Fail::Setup(e) => e.fmt(f),
+            Fail::Capacity {
+                what,
+                needed,
+                capacity,
+            } => write!(
+                f,
+                "the scene needs {needed} {what} but the page holds {capacity}: \
+                 allowed {what} <= {capacity}"
+            ),
+            Fail::Step(e) => write!(f, "{e} (paused; the last good state is kept)"),
+            Fail::NoSim => write!(f, "no simulation: choose a preset first"),
+        }
+    }
+}
+
+impl From<ParamError> for Fail {
+    fn from(e: ParamError) -> Self {
+        Fail::Param(e)
+    }
+}
+
+impl From<SetupError> for Fail {
+    fn from(e: SetupError) -> Self {
+        Fail::Setup(e)
+    }
+}
+
+impl From<StepError> for Fail {
+    fn from(e: StepError) -> Self {
+        Fail::Step(e)
+    }
+}
+
+impl From<BuildError> for Fail {
+    fn from(e: BuildError) -> Self {
+        match e {
+            BuildError::Param(p) => Fail::Param(p),
+            BuildError::Step(s) => Fail::Step(s),
+            other => Fail::Setup(SetupError::Build(other)),
+        }
+    }
+}
+
+/// A fixed text buffer; writes past the end are cut at a character boundary.
+#[derive(Debug)]
+pub struct Buf<const N: usize> {
+    bytes: [u8; N],
+    len: usize,
+}
+
+impl<const N: usize> Buf<N> {
+    /// An empty buffer.
+    pub const fn new() -> Self {
+        Buf {
+            bytes: [0; N],
+            len: 0,
+        }
+    }
+
+    /// Empty it.
+    pub fn clear(&mut self) {
+        self.len = 0;
+    }
+
+    /// The text.
+    pub fn as_str(&self) -> &str {
+        core::str::from_utf8(&self.bytes[..self.len]).unwrap_or("")
+    }
+
+    /// The bytes written.
+    pub fn bytes(&self) -> &[u8] {
+        &self.bytes[..self.len]
+    }
+
+    /// Replace the content with `args`.
+    pub fn set(&mut self, args: fmt::Arguments<'_>) -> usize {
+        self.clear();
+        let _ = self.write_fmt(args);
+        self.len
+    }
+}
+
+impl<const N: usize> Default for Buf<N> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<const N: usize> Write for Buf<N> {
+    fn write_str(&mut self, s: &str) -> fmt::Result {
+        let room = N - self.len;
+        let mut take = s.len().min(room);
+        while !s.is_char_boundary(take) {
+            take -= 1;
+        }
+        self.bytes[self.len..self.len + take].copy_from_slice(&s.as_bytes()[..take]);
+        self.len += take;
+        if take < s.len() {
+            Err(fmt::Error)
+        } else {
+            Ok(())
+        }
+    }
+}
+
+/// The scene of browser preset `index` with `seed` (negative or NaN: the preset's own).
+pub fn browser_scene(index: u32, seed: f64) -> Result<Scene, Fail> {
+    let name = BROWSER_PRESETS.get(index as usize).ok_or(Fail::Range {
+        field: "preset",
+        value: index as f64,
+        allowed: "0 (rpf-2d), 1 (chain-3d) or 2 (melt-2d)",
+    })?;
+    let mut scene = *preset::find(name).ok_or(Fail::Range {
+        field: "preset",
+        value: index as f64,
+        allowed: "a preset of the core",
+    })?;
+    if seed >= 0.0 {
+        scene.config.seed = seed_value(seed)?;
+    }
+    Ok(scene)
+}
+
+fn seed_value(v: f64) -> Result<u64, Fail> {
+    if (0.0..=MAX_SEED).contains(&v) && v == (v as u64) as f64 {
+        Ok(v as u64)
+    } else {
+        Err(Fail::Range {
+            field: "seed",
+            value: v,
+            allowed: "an integer 0 to 2^53",
+        })
+    }
+}
+
+/// Whether the scene's chains fill the lattice back to back (a melt): its chain
+/// count then follows the chain length.
+pub fn is_melt(scene: &Scene) -> bool {
+    let l = &scene.lattice;
+    l.placement == Placement::Packed
+        && l.chains > 0
+        && l.chains as u64 * l.beads as u64 == l.sites()
+}
+
+/// Check that `scene` is valid and fits `cap`; its storage sizes.
+pub fn check_scene(scene: &Scene, cap: Sizes) -> Result<Sizes, Fail> {
+    let need = scene.sizes()?;
+    let rows = [
+        ("particles", need.particles, cap.particles),
+        ("cells", need.cells, cap.cells),
+        ("bonds", need.bonds, cap.bonds),
+        ("chains", need.chains, cap.chains),
+    ];
+    for (what, needed, capacity) in rows {
+        if needed > capacity {
+            return Err(Fail::Capacity {
+                what,
+                needed,
+                capacity,
+            });
+        }
+    }
+    Ok(need)
+}
+
+fn index_of(
+    field: &'static str,
+    value: f64,
+    len: usize,
+    allowed: &'static str,
+) -> Result<usize, Fail> {
+    if value >= 0.0 && value < len as f64 && value == (value as usize) as f64 {
+        Ok(value as usize)
+    } else {
+        Err(Fail::Range {
+            field,
+            value,
+            allowed,
+        })
+    }
+}
+
+/// The stability limits of a running simulation at its current speeds and bonds:
+/// the name and value of the binding one.
+pub fn binding(sim: &Sim<'_>) -> (&'static str, Real) {
+    sim.params()
+        .limits(sim.max_speed(), sim.max_bond_length())
+        .binding()
+}
+
+/// What a control does.
+pub enum Change {
+    /// New parameters for the running simulation (and the scene, for resets).
+    Params(Config),
+    /// A new scene to build.
+    Rebuild(Scene),
+}
+
+/// The change that sets control `param` to `value`, from the current `scene` and
+/// the running simulation (for the time-step limits).
+pub fn change(
+    scene: &Scene,
+    sim: Option<&Sim<'_>>,
+    param: u32,
+    value: f64,
+) -> Result<Change, Fail> {
+    let mut cfg = match sim {
+        Some(s) => *s.params().config(),
+        None => scene.config,
+    };
+    match param {
+        P_KT => cfg.kt = value as Real,
+        P_G => {
+            cfg.body = match cfg.body {
+                BodyForce::None if value == 0.0 => BodyForce::None,
+                _ => BodyForce::ReversePoiseuille { g: value as Real },
+            }
+        }
+        P_ETA => cfg.eta = value as Real,
+        P_DT_FRACTION => {
+            if !(value > 0.0 && value <= 1.0) {
+                return Err(Fail::Range {
+                    field: "dt fraction",
+                    value,
+                    allowed: "0 < fraction <= 1 of the binding stability limit",
+                });
+            }
+            let (_, limit) = match sim {
+                Some(s) => binding(s),
+                None => Params::new(&cfg)?.limits(0.0, 0.0).binding(),
+            };
+            cfg.dt = value as Real * limit;
+        }
+        P_NOISE => {
+            let allowed = "0 paper, 1 full, 2 espanol-revenga, 3 central";
+            cfg.noise = NoiseVariant::ALL[index_of("noise", value, 4, allowed)?];
+        }
+        P_KERNEL => {
+            let allowed = "0 lucy, 1 quintic, 2 wendland-c2";
+            cfg.kernel = KernelKind::ALL[index_of("kernel", value, 3, allowed)?];
+        }
+        P_NORMALS => {
+            let allowed = "0 accurate (box-muller), 1 fast (uniform)";
+            cfg.normals = NormalMethod::ALL[index_of("speed-accuracy", value, 2, allowed)?];
+        }
+        P_BEADS => {
+            let beads = index_of("chain length", value, 1 << 20, "an integer 1 to 2^20")?;
+            if beads == 0 {
+                return Err(Fail::Range {
+                    field: "chain length",
+                    value,
+                    allowed: "an integer 1 to 2^20",
+                });
+            }
+            let mut next = *scene;
+            if is_melt(scene) {
+                next.lattice.chains = (next.lattice.sites() / beads as u64) as u32;
+            }
+            next.lattice.beads = beads as u32;
+            return Ok(Change::Rebuild(next));
+        }
+        P_SEED => {
+            let mut next = *scene;
+            next.config.seed = seed_value(value)?;
+            return Ok(Change::Rebuild(next));
+        }
+        _ => {
+            return Err(Fail::Range {
+                field: "control",
+                value: param as f64,
+                allowed: "0 to 8",
+            });
+        }
+    }
+    Params::new(&cfg)?;
+    Ok(Change::Params(cfg))
+}
+
+/// The current value of control `param` (NaN for an unknown one).
+pub fn get(scene: &Scene, sim: Option<&Sim<'_>>, param: u32) -> f64 {
+    let cfg = match sim {
+        Some(s) => s.params().config(),
+        None => &scene.config,
+    };
+    let pos = |found: Option<usize>| found.map_or(f64::NAN, |i| i as f64);
+    match param {
+        P_KT => cfg.kt as f64,
+        P_G => match cfg.body {
+            BodyForce::ReversePoiseuille { g } => g as f64,
+            BodyForce::Constant(g) => g.x as f64,
+            BodyForce::None => 0.0,
+        },
+        P_ETA => cfg.eta as f64,
+        P_DT_FRACTION => match sim {
+            Some(s) => (cfg.dt / binding(s).1) as f64,
+            None => f64::NAN,
+        },
+        P_NOISE => pos(NoiseVariant::ALL.iter().position(|&n| n == cfg.noise)),
+        P_KERNEL => pos(KernelKind::ALL.iter().position(|&k| k == cfg.kernel)),
+        P_NORMALS => pos(NormalMethod::ALL.iter().position(|&m| m == cfg.normals)),
+        P_BEADS => scene.lattice.beads as f64,
+        P_SEED => cfg.seed as f64,
+        P_DT => cfg.dt as f64,
+        P_CHAINS => scene.lattice.chains as f64,
+        _ => f64::NAN,
+    }
+}
+
+/// Name of choice `i` of a choice control (noise, kernel, speed-accuracy).
+pub fn choice_name(param: u32, i: u32) -> Option<&'static str> {
+    let i = i as usize;
+    match param {
+        P_NOISE => NoiseVariant::ALL.get(i).map(|n| n.name()),
+        P_KERNEL => KernelKind::ALL.get(i).map(|k| k.name()),
+        P_NORMALS => NormalMethod::ALL.get(i).map(|m| m.name()),
+        _ => None,
+    }
+}
