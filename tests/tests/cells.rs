@@ -1,0 +1,100 @@
+//! The static cell list against a brute-force pair search, over random boxes and
+//! positions in 2D and 3D.
+
+use proptest::prelude::*;
+use sdpd::cells::{CellGrid, min_image};
+use sdpd::{Real, Vec3};
+
+fn brute(pos: &[Vec3], len: &[Real; 3], rc: Real) -> Vec<(usize, usize, Vec3)> {
+    let mut out = Vec::new();
+    for i in 0..pos.len() {
+        for j in i + 1..pos.len() {
+            let r = min_image(pos[i] - pos[j], len);
+            if r.norm_squared() < rc * rc {
+                out.push((i, j, r));
+            }
+        }
+    }
+    out
+}
+
+fn check(dim: u8, len: [Real; 3], rc: Real, pos: &[Vec3]) {
+    let grid = CellGrid::new(dim, len, rc);
+    let n = pos.len();
+    let mut cell_of = vec![0u32; n];
+    let mut order = vec![0u32; n];
+    let mut start = vec![0u32; grid.cells()];
+    grid.bin(pos, &mut cell_of, &mut order, &mut start);
+    // Binning is a stable counting sort: cells in order, particles increasing.
+    for w in order.windows(2) {
+        let (a, b) = (w[0] as usize, w[1] as usize);
+        assert!(cell_of[a] < cell_of[b] || (cell_of[a] == cell_of[b] && a < b));
+    }
+    let mut found = Vec::new();
+    grid.for_each_pair(pos, &order, &start, rc, |i, j, r, r2| {
+        assert!((r.norm_squared() - r2).abs() <= 1e-12 * r2.max(1.0));
+        let (a, b, r) = if i < j { (i, j, r) } else { (j, i, -r) };
+        found.push((a, b, r));
+    });
+    let mut expect = brute(pos, &len, rc);
+    // Pairs within rounding of the cutoff may fall either way (the cell list and the
+    // minimum image round the periodic shift differently): compare the rest exactly.
+    let tol: Real = if sdpd_tests::SINGLE { 1e-4 } else { 1e-10 };
+    let inner = |p: &(usize, usize, Vec3)| p.2.norm_squared() < rc * rc * (1.0 - tol);
+    found.retain(inner);
+    expect.retain(inner);
+    found.sort_by_key(|p| (p.0, p.1));
+    expect.sort_by_key(|p| (p.0, p.1));
+    assert_eq!(found.len(), expect.len(), "pair count");
+    for (f, e) in found.iter().zip(&expect) {
+        assert_eq!((f.0, f.1), (e.0, e.1));
+        let eps: Real = if sdpd_tests::SINGLE { 1e-4 } else { 1e-9 };
+        assert!((f.2 - e.2).norm() < eps * (1.0 + len[0] + len[1] + len[2]), "separation {f:?} vs {e:?}");
+    }
+}
+
+fn scenario(dim: u8) -> impl Strategy<Value = ([Real; 3], Real, Vec<Vec3>)> {
+    (1.0..3.0f64, 3usize..7, 3usize..7, 3usize..7, 0.0..0.99f64, 0usize..120).prop_flat_map(
+        move |(rc, nx, ny, nz, extra, n)| {
+            let rc = rc as Real;
+            // Cells at least rc wide, at least 3 per axis, box not a multiple of rc.
+            let l = |k: usize| (k as Real + extra as Real) * rc;
+            let len = [l(nx), l(ny), if dim == 3 { l(nz) } else { 1.0 }];
+            let p = (0.0..1.0f64, 0.0..1.0f64, 0.0..1.0f64).prop_map(move |(x, y, z)| {
+                Vec3::new(
+                    x as Real * len[0] * 0.999_999,
+                    y as Real * len[1] * 0.999_999,
+                    if dim == 3 { z as Real * len[2] * 0.999_999 } else { 0.0 },
+                )
+            });
+            (Just(len), Just(rc), proptest::collection::vec(p, n))
+        },
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+    #[test]
+    fn cell_list_matches_brute_force_3d((len, rc, pos) in scenario(3)) {
+        check(3, len, rc, &pos);
+    }
+
+    #[test]
+    fn cell_list_matches_brute_force_2d((len, rc, pos) in scenario(2)) {
+        check(2, len, rc, &pos);
+    }
+}
+
+#[test]
+fn particles_on_cell_faces_and_box_edges() {
+    // Exactly on cell boundaries and at the last representable coordinate.
+    let len = [9.0, 9.0, 9.0];
+    let mut pos = Vec::new();
+    for &x in &[0.0, 3.0, 6.0, 8.999_999] {
+        for &y in &[0.0, 2.999_999, 6.0] {
+            pos.push(Vec3::new(x, y, 9.0 - 1e-9));
+            pos.push(Vec3::new(x, y, 0.0));
+        }
+    }
+    check(3, len, 3.0, &pos);
+}
