@@ -43,7 +43,10 @@ pub fn particle_sim(
     chains: &[Chain],
 ) -> Result<Sim<'static>, BuildError> {
     let p = Params::new(cfg)?;
-    let bonds = chains.iter().map(|c| c.len.saturating_sub(1) as usize).sum();
+    let bonds = chains
+        .iter()
+        .map(|c| c.len.saturating_sub(1) as usize)
+        .sum();
     let store = leak(Sizes {
         particles: particles.len(),
         cells: p.cells(),
@@ -71,7 +74,9 @@ pub fn reduced_2d(l: [Real; 2]) -> Config {
 /// Mean and standard error of the mean from block averages of a series.
 pub fn block_mean(x: &[f64], blocks: usize) -> (f64, f64) {
     let n = x.len() / blocks;
-    let means: Vec<f64> = (0..blocks).map(|b| x[b * n..(b + 1) * n].iter().sum::<f64>() / n as f64).collect();
+    let means: Vec<f64> = (0..blocks)
+        .map(|b| x[b * n..(b + 1) * n].iter().sum::<f64>() / n as f64)
+        .collect();
     let m = means.iter().sum::<f64>() / blocks as f64;
     let var = means.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / (blocks as f64 - 1.0);
     (m, (var / blocks as f64).sqrt())

@@ -49,13 +49,23 @@ fn check(dim: u8, len: [Real; 3], rc: Real, pos: &[Vec3]) {
     for (f, e) in found.iter().zip(&expect) {
         assert_eq!((f.0, f.1), (e.0, e.1));
         let eps: Real = if sdpd_tests::SINGLE { 1e-4 } else { 1e-9 };
-        assert!((f.2 - e.2).norm() < eps * (1.0 + len[0] + len[1] + len[2]), "separation {f:?} vs {e:?}");
+        assert!(
+            (f.2 - e.2).norm() < eps * (1.0 + len[0] + len[1] + len[2]),
+            "separation {f:?} vs {e:?}"
+        );
     }
 }
 
 fn scenario(dim: u8) -> impl Strategy<Value = ([Real; 3], Real, Vec<Vec3>)> {
-    (1.0..3.0f64, 3usize..7, 3usize..7, 3usize..7, 0.0..0.99f64, 0usize..120).prop_flat_map(
-        move |(rc, nx, ny, nz, extra, n)| {
+    (
+        1.0..3.0f64,
+        3usize..7,
+        3usize..7,
+        3usize..7,
+        0.0..0.99f64,
+        0usize..120,
+    )
+        .prop_flat_map(move |(rc, nx, ny, nz, extra, n)| {
             let rc = rc as Real;
             // Cells at least rc wide, at least 3 per axis, box not a multiple of rc.
             let l = |k: usize| (k as Real + extra as Real) * rc;
@@ -64,12 +74,15 @@ fn scenario(dim: u8) -> impl Strategy<Value = ([Real; 3], Real, Vec<Vec3>)> {
                 Vec3::new(
                     x as Real * len[0] * 0.999_999,
                     y as Real * len[1] * 0.999_999,
-                    if dim == 3 { z as Real * len[2] * 0.999_999 } else { 0.0 },
+                    if dim == 3 {
+                        z as Real * len[2] * 0.999_999
+                    } else {
+                        0.0
+                    },
                 )
             });
             (Just(len), Just(rc), proptest::collection::vec(p, n))
-        },
-    )
+        })
 }
 
 proptest! {

@@ -13,7 +13,11 @@ fn momentum(sim: &Sim<'_>) -> Vec3 {
 
 /// Sum of `m |v|`: the scale against which round-off in the momentum is judged.
 fn scale(sim: &Sim<'_>) -> Real {
-    sim.velocities().iter().enumerate().map(|(i, v)| sim.mass(i) * v.norm()).sum()
+    sim.velocities()
+        .iter()
+        .enumerate()
+        .map(|(i, v)| sim.mass(i) * v.norm())
+        .sum()
 }
 
 fn with_chains(mut l: Lattice, chains: u32, beads: u32) -> Lattice {
@@ -35,7 +39,10 @@ fn momentum_conserved_with_noise_2d_10k_steps() {
         sim.run(10_000).expect("stable run");
         let p = momentum(&sim);
         let tol = if SINGLE { 1e-4 } else { 1e-12 } * scale(&sim);
-        assert!((p - p0).norm() < tol, "{noise:?}: momentum moved from {p0:?} to {p:?} (tolerance {tol})");
+        assert!(
+            (p - p0).norm() < tol,
+            "{noise:?}: momentum moved from {p0:?} to {p:?} (tolerance {tol})"
+        );
     }
 }
 
@@ -51,7 +58,10 @@ fn momentum_conserved_with_noise_3d() {
         sim.run(1500).expect("stable run");
         let p = momentum(&sim);
         let tol = if SINGLE { 1e-4 } else { 1e-12 } * scale(&sim);
-        assert!((p - p0).norm() < tol, "{noise:?}: momentum moved from {p0:?} to {p:?}");
+        assert!(
+            (p - p0).norm() < tol,
+            "{noise:?}: momentum moved from {p0:?} to {p:?}"
+        );
         // The test can fail: the pair forces move particles a lot over the run.
         assert!(scale(&sim) > 100.0);
     }
@@ -84,8 +94,15 @@ fn reverse_poiseuille_changes_momentum_at_its_exact_rate() {
         // Velocity Verlet: v(t+dt) = v + dt/2 (a(t) + a(t+dt)); pair forces cancel.
         let want = 0.5 * dt * (b0 + b1);
         let tol = if SINGLE { 1e-4 } else { 1e-12 } * scale(&sim) + 1e-6 * want.abs();
-        assert!((p1.x - p0.x - want).abs() < tol, "dPx {} expected {want}", p1.x - p0.x);
-        assert!((p1.y - p0.y).abs() < tol && (p1.z - p0.z).abs() < tol, "dPy, dPz must vanish");
+        assert!(
+            (p1.x - p0.x - want).abs() < tol,
+            "dPx {} expected {want}",
+            p1.x - p0.x
+        );
+        assert!(
+            (p1.y - p0.y).abs() < tol && (p1.z - p0.z).abs() < tol,
+            "dPy, dPz must vanish"
+        );
         if b0 != 0.0 {
             imbalanced += 1;
         }
@@ -103,14 +120,29 @@ fn forces_are_galilean_invariant() {
         let a = lattice_sim(cfg, &lattice);
         let u = Vec3::new(3.0, -1.5, 0.7);
         let moved: Vec<Particle> = (0..a.len())
-            .map(|i| Particle { id: a.ids()[i], kind: a.kinds()[i], pos: a.positions()[i], vel: a.velocities()[i] + u })
+            .map(|i| Particle {
+                id: a.ids()[i],
+                kind: a.kinds()[i],
+                pos: a.positions()[i],
+                vel: a.velocities()[i] + u,
+            })
             .collect();
-        let b = particle_sim(&cfg, &moved, &[sdpd::Chain { first: a.ids()[a.chains()[0].first as usize], len: 8 }])
-            .expect("build");
+        let b = particle_sim(
+            &cfg,
+            &moved,
+            &[sdpd::Chain {
+                first: a.ids()[a.chains()[0].first as usize],
+                len: 8,
+            }],
+        )
+        .expect("build");
         let fmax = a.forces().iter().map(|f| f.norm()).fold(0.0, Real::max);
         let tol = if SINGLE { 1e-4 } else { 1e-10 } * fmax;
         for (fa, fb) in a.forces().iter().zip(b.forces()) {
-            assert!((fa - fb).norm() < tol, "{noise:?}: force {fa:?} vs {fb:?} after a boost");
+            assert!(
+                (fa - fb).norm() < tol,
+                "{noise:?}: force {fa:?} vs {fb:?} after a boost"
+            );
         }
     }
 }

@@ -19,7 +19,11 @@ fn integral(k: &Kernel, dim: u8) -> f64 {
         let n = 2000;
         let dr = (b - a) / n as f64;
         let f = |r: f64| {
-            let shell = if dim == 2 { 2.0 * std::f64::consts::PI * r } else { 4.0 * std::f64::consts::PI * r * r };
+            let shell = if dim == 2 {
+                2.0 * std::f64::consts::PI * r
+            } else {
+                4.0 * std::f64::consts::PI * r * r
+            };
             k.w(r as Real) as f64 * shell
         };
         let mut s = f(a) + f(b - 1e-15 * h);
@@ -47,7 +51,11 @@ fn every_kernel_integrates_to_one() {
 
 #[test]
 fn derivative_matches_finite_difference() {
-    let (step, tol) = if sdpd_tests::SINGLE { (1e-3, 2e-2) } else { (1e-6, 1e-6) };
+    let (step, tol) = if sdpd_tests::SINGLE {
+        (1e-3, 2e-2)
+    } else {
+        (1e-6, 1e-6)
+    };
     for kind in KernelKind::ALL {
         for dim in [2u8, 3] {
             let k = Kernel::new(kind, 2.7, dim);
@@ -55,7 +63,8 @@ fn derivative_matches_finite_difference() {
             for i in 1..54 {
                 let r = i as Real * 0.05;
                 // Skip the quintic's knots where W''' jumps.
-                if kind == KernelKind::Quintic && ((r - 0.9).abs() < 0.01 || (r - 1.8).abs() < 0.01) {
+                if kind == KernelKind::Quintic && ((r - 0.9).abs() < 0.01 || (r - 1.8).abs() < 0.01)
+                {
                     continue;
                 }
                 let fd = (k.w(r + step) - k.w(r - step)) / (2.0 * step);
@@ -90,6 +99,12 @@ fn lucy_lattice_density() {
             }
         }
     }
-    assert_eq!(neighbours, 80, "the paper's 80 neighbours on a cubic lattice");
-    assert!((d - 0.99808).abs() < 1e-5, "lattice density {d}, reference 0.99808");
+    assert_eq!(
+        neighbours, 80,
+        "the paper's 80 neighbours on a cubic lattice"
+    );
+    assert!(
+        (d - 0.99808).abs() < 1e-5,
+        "lattice density {d}, reference 0.99808"
+    );
 }

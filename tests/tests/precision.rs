@@ -3,5 +3,9 @@
 #[test]
 fn precision_matches_features() {
     let single = cfg!(feature = "f32") || cfg!(feature = "micromath");
-    assert_eq!(sdpd_tests::SINGLE, single, "run with --features f32 or micromath on both sdpd and sdpd-tests");
+    assert_eq!(
+        sdpd_tests::SINGLE,
+        single,
+        "run with --features f32 or micromath on both sdpd and sdpd-tests"
+    );
 }
