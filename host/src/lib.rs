@@ -1,7 +1,26 @@
-//! The std frontend of sdpd: heap storage sized from the scene, and (later) scene
-//! files, MCAP traces and checkpoints. No physics lives here.
+//! The std frontend of sdpd: heap storage sized from the scene, scene files, MCAP
+//! traces, checkpoints and the `sdpd` command line. No physics lives here: every
+//! force, integrator, scene builder and observable comes from the core.
+
+pub mod checkpoint;
+pub mod cli;
+pub mod error;
+pub mod inspect;
+pub mod keys;
+pub mod progress;
+pub mod render;
+pub mod run;
+pub mod scenefile;
+pub mod setup;
+pub mod trace;
 
 use sdpd::{Real, Sizes, Slices, Vec3, fene::Bond, storage::Chain};
+
+/// The sdpd version and the git commit it was built from (`unknown` outside a
+/// git checkout).
+pub const VERSION: &str = sdpd::VERSION;
+/// Git commit of the build, or `unknown`.
+pub const COMMIT: &str = env!("SDPD_COMMIT");
 
 /// Heap storage of the core's per-particle arrays, sized at run time.
 #[derive(Debug, Default)]

@@ -1,3 +1,5 @@
+//! `sdpd`: see `sdpd --help` and docs/cli.md.
+
 fn main() {
-    println!("sdpd {}", sdpd::VERSION);
+    std::process::exit(sdpd_cli::cli::main());
 }

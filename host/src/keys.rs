@@ -1,0 +1,315 @@
+//! Every key of a scene file: its type, unit and allowed range. Error messages and
+//! `docs/cli.md` both read this table, so they cannot drift apart.
+
+/// One key of a scene file.
+#[derive(Clone, Copy, Debug)]
+pub struct Key {
+    /// Dotted path (`fluid.eta`).
+    pub path: &'static str,
+    /// TOML type.
+    pub ty: &'static str,
+    /// Unit (`-` for none; `L`, `M`, `T` for length, mass, time in the scene's units).
+    pub unit: &'static str,
+    /// Allowed values, in words.
+    pub allowed: &'static str,
+    /// What it means.
+    pub about: &'static str,
+}
+
+const fn key(
+    path: &'static str,
+    ty: &'static str,
+    unit: &'static str,
+    allowed: &'static str,
+    about: &'static str,
+) -> Key {
+    Key {
+        path,
+        ty,
+        unit,
+        allowed,
+        about,
+    }
+}
+
+/// Every key, in file order.
+pub const KEYS: &[Key] = &[
+    key(
+        "name",
+        "string",
+        "-",
+        "1 to 64 of a-z A-Z 0-9 . _ -",
+        "scene name; the default trace is out/<name>.mcap",
+    ),
+    key(
+        "about",
+        "string",
+        "-",
+        "any one line (optional)",
+        "what the scene shows",
+    ),
+    key(
+        "units",
+        "string",
+        "-",
+        "\"si\" or \"reduced\"",
+        "si: m, kg, s; reduced: dx = m = kT = rho0 = 1 (informational: the model is unit-free)",
+    ),
+    key("dim", "integer", "-", "2 or 3", "dimension"),
+    key(
+        "steps",
+        "integer",
+        "-",
+        "0 to 2^63 - 1",
+        "steps of a run (`sdpd run --steps` overrides)",
+    ),
+    key(
+        "seed",
+        "integer",
+        "-",
+        "0 to 2^63 - 1",
+        "seed of every random stream (jitter, velocities, noise)",
+    ),
+    key(
+        "box.n",
+        "array of 3 integers",
+        "-",
+        "each >= 1, n[2] = 1 in 2D, product <= 4294967295 and within memory",
+        "lattice sites per axis; one particle per site; box lengths are n * dx",
+    ),
+    key("box.dx", "float", "L", "> 0 and finite", "lattice spacing"),
+    key(
+        "box.jitter",
+        "float",
+        "dx",
+        "0 <= jitter < 0.5",
+        "uniform random offset of each coordinate, as a fraction of dx",
+    ),
+    key(
+        "particles.kinds",
+        "integer",
+        "-",
+        "1 to 4",
+        "particle kinds in use",
+    ),
+    key(
+        "particles.masses",
+        "array of floats",
+        "M",
+        "one per kind, each > 0 and finite",
+        "mass of each kind",
+    ),
+    key(
+        "particles.solvent_kind",
+        "integer",
+        "-",
+        "0 to kinds - 1",
+        "kind of the solvent particles",
+    ),
+    key(
+        "particles.bead_kind",
+        "integer",
+        "-",
+        "0 to kinds - 1",
+        "kind of the chain beads",
+    ),
+    key(
+        "kernel.kind",
+        "string",
+        "-",
+        "\"lucy\", \"quintic\" or \"wendland-c2\"",
+        "smoothing kernel",
+    ),
+    key(
+        "kernel.support",
+        "float",
+        "L",
+        "> 0, and every box length n * dx >= 3 * support",
+        "kernel support radius h (quintic: 3 h_s)",
+    ),
+    key(
+        "eos.p0",
+        "float",
+        "M L^-1 T^-2",
+        "> 0 and finite; give p0 or c, not both",
+        "pressure scale of p = p0 (rho/rho0)^gamma + b",
+    ),
+    key(
+        "eos.c",
+        "float",
+        "L T^-1",
+        "> 0 and finite; give p0 or c, not both",
+        "sound speed at rho0; sets p0 = rho0 c^2 / gamma",
+    ),
+    key(
+        "eos.rho0",
+        "float",
+        "M L^-dim",
+        "> 0 and finite",
+        "reference mass density",
+    ),
+    key("eos.gamma", "float", "-", "1 to 16", "EOS exponent"),
+    key(
+        "eos.b",
+        "float",
+        "M L^-1 T^-2",
+        "finite",
+        "background pressure",
+    ),
+    key(
+        "fluid.eta",
+        "float",
+        "M L^-1 T^-1 (3D)",
+        ">= 0 and finite",
+        "shear viscosity",
+    ),
+    key(
+        "fluid.kt",
+        "float",
+        "M L^2 T^-2",
+        ">= 0 and finite",
+        "thermal energy kT (0 switches the noise off)",
+    ),
+    key(
+        "noise.variant",
+        "string",
+        "-",
+        "\"paper\", \"full\", \"espanol-revenga\" or \"central\"",
+        "thermal-noise scheme (PHYSICS.md section 3)",
+    ),
+    key(
+        "noise.normals",
+        "string",
+        "-",
+        "\"box-muller\" or \"uniform\"",
+        "how normal deviates are made",
+    ),
+    key(
+        "body.kind",
+        "string",
+        "-",
+        "\"none\", \"constant\" or \"reverse-poiseuille\"",
+        "body force; each particle feels m g",
+    ),
+    key(
+        "body.g",
+        "float, or array of 3 floats",
+        "L T^-2",
+        "finite; a float for reverse-poiseuille (+g x below Ly/2, -g x above), [gx, gy, gz] for constant, absent for none",
+        "acceleration",
+    ),
+    key(
+        "chains.count",
+        "integer",
+        "-",
+        "0 to 4294967295; count * beads <= sites (spread: beads <= sites / count)",
+        "number of chains",
+    ),
+    key(
+        "chains.beads",
+        "integer",
+        "-",
+        ">= 1 when count > 0",
+        "beads per chain (lattice particles along the serpentine path)",
+    ),
+    key(
+        "chains.k",
+        "float",
+        "M T^-2",
+        ">= 0 and finite",
+        "FENE spring constant",
+    ),
+    key(
+        "chains.r0",
+        "float",
+        "L",
+        "> 0, and longer than every bond at the start",
+        "FENE maximum extension R0",
+    ),
+    key(
+        "chains.placement",
+        "string",
+        "-",
+        "\"spread\" or \"packed\"",
+        "spread: evenly along the lattice; packed: back to back from site 0",
+    ),
+    key(
+        "time.dt",
+        "float",
+        "T",
+        "> 0, <= the binding time-step limit (unless --force); give dt or dt_fraction, not both",
+        "time step",
+    ),
+    key(
+        "time.dt_fraction",
+        "float",
+        "-",
+        "0 < dt_fraction <= 1; give dt or dt_fraction, not both",
+        "time step as a fraction of the binding limit at the start",
+    ),
+    key(
+        "time.lambda",
+        "float",
+        "-",
+        "0 to 1",
+        "velocity-predictor lambda (0.5: velocity Verlet)",
+    ),
+    key(
+        "output.frames_every",
+        "integer",
+        "steps",
+        "0 to 2^63 - 1 (0: no frames)",
+        "steps between /particles and /chains messages",
+    ),
+    key(
+        "output.observe_every",
+        "integer",
+        "steps",
+        "0 to 2^63 - 1 (0: none)",
+        "steps between /observables and /profiles messages",
+    ),
+    key(
+        "output.checkpoint_every",
+        "integer",
+        "steps",
+        "0 to 2^63 - 1 (0: only at the end)",
+        "steps between checkpoints (the trace is flushed at each)",
+    ),
+    key(
+        "output.profile_slabs",
+        "integer",
+        "-",
+        "1 to 100000",
+        "slabs of equal width along y in /profiles",
+    ),
+];
+
+/// The entry for `path`, ignoring an array index (`particles.masses[1]`).
+pub fn find(path: &str) -> Option<&'static Key> {
+    let base = path.split('[').next().unwrap_or(path);
+    KEYS.iter().find(|k| k.path == base)
+}
+
+/// `allowed <range>` for `path`, or an empty string for an unknown path.
+pub fn allowed(path: &str) -> String {
+    match find(path) {
+        Some(k) => format!("allowed {}", k.allowed),
+        None => String::new(),
+    }
+}
+
+/// The documentation table (Markdown) of every key.
+pub fn markdown_table() -> String {
+    let mut s = String::from("| key | type | unit | allowed | meaning |\n|---|---|---|---|---|\n");
+    for k in KEYS {
+        s += &format!(
+            "| `{}` | {} | {} | {} | {} |\n",
+            k.path,
+            k.ty,
+            k.unit,
+            k.allowed.replace('|', "\\|"),
+            k.about
+        );
+    }
+    s
+}

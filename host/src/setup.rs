@@ -1,0 +1,200 @@
+//! From a validated [`Spec`] to a built simulation: storage sizes checked against
+//! memory before anything is allocated, the build with its errors mapped onto scene
+//! keys, the time-step limits at the start, and `dt_fraction` resolved.
+
+use crate::HeapStore;
+use crate::error::{Failure, Result};
+use crate::scenefile::{DtRule, Source, Spec, file_key};
+use sdpd::preset::SetupError;
+use sdpd::{BodyForce, BuildError, Limits, Params, Real, Sim, Sizes};
+
+/// Bytes of host-side buffers per particle on top of the core's storage (trace
+/// frames, checkpoint encoding).
+pub const HOST_BYTES_PER_PARTICLE: usize = 160;
+
+/// Memory a run may use: `SDPD_MAX_MEMORY` (bytes) if set, else 80% of the
+/// available memory (Linux `MemAvailable`), else 16 GiB.
+pub fn memory_limit() -> u64 {
+    if let Some(v) = std::env::var("SDPD_MAX_MEMORY")
+        .ok()
+        .and_then(|s| s.trim().parse::<u64>().ok())
+    {
+        return v;
+    }
+    if let Ok(s) = std::fs::read_to_string("/proc/meminfo") {
+        for line in s.lines() {
+            if let Some(rest) = line.strip_prefix("MemAvailable:") {
+                let kb: Option<u64> = rest.split_whitespace().next().and_then(|x| x.parse().ok());
+                if let Some(kb) = kb {
+                    return kb * 1024 / 10 * 8;
+                }
+            }
+        }
+    }
+    16 << 30
+}
+
+/// Bytes in words: `1.5 MiB`.
+pub fn bytes(n: u128) -> String {
+    let units = ["B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"];
+    let mut x = n as f64;
+    let mut u = 0;
+    while x >= 1024.0 && u < units.len() - 1 {
+        x /= 1024.0;
+        u += 1;
+    }
+    if u == 0 {
+        format!("{n} B")
+    } else {
+        format!("{x:.1} {}", units[u])
+    }
+}
+
+/// Memory needed by a run of these sizes: the core's storage plus host buffers.
+pub fn memory_needed(s: &Sizes) -> u128 {
+    s.bytes() as u128 + s.particles as u128 * HOST_BYTES_PER_PARTICLE as u128
+}
+
+/// The storage sizes of the scene, refused when they exceed [`memory_limit`].
+pub fn sizes(spec: &Spec, src: &Source) -> Result<Sizes> {
+    let sizes = spec
+        .core_scene()
+        .sizes()
+        .map_err(|e| setup_failure(&e, spec, src))?;
+    let need = memory_needed(&sizes);
+    let limit = memory_limit() as u128;
+    if need > limit {
+        let n = spec.lattice.n;
+        let per =
+            (sizes.bytes() / sizes.particles.max(1)) as u128 + HOST_BYTES_PER_PARTICLE as u128;
+        return Err(src.bad(
+            "box.n",
+            format!(
+                "box.n = [{}, {}, {}] needs {} for {} particles but {} are available: allowed box.n[0] * box.n[1] * box.n[2] <= {} (set SDPD_MAX_MEMORY to change the limit)",
+                n[0],
+                n[1],
+                n[2],
+                bytes(need),
+                sizes.particles,
+                bytes(limit),
+                limit / per.max(1)
+            ),
+        ));
+    }
+    Ok(sizes)
+}
+
+/// Map a setup error onto the scene file.
+pub fn setup_failure(e: &SetupError, spec: &Spec, src: &Source) -> Failure {
+    match e {
+        SetupError::Param(p) => crate::scenefile::param_failure(p, spec, src),
+        SetupError::Scene(s) => src.bad("chains.count", s),
+        SetupError::Build(b) => build_failure(b, spec, src),
+    }
+}
+
+/// Map a build error onto the scene file.
+pub fn build_failure(e: &BuildError, spec: &Spec, src: &Source) -> Failure {
+    match *e {
+        BuildError::Param(p) => crate::scenefile::param_failure(&p, spec, src),
+        BuildError::BondTooLong { bond, length, r0 } => src.bad(
+            "chains.r0",
+            format!(
+                "chains.r0 = {r0}: bond {bond} starts at length {length:.6}, at or beyond R0: allowed chains.r0 > every bond length at the start (about box.dx * (1 + 2 * box.jitter * sqrt(dim)))"
+            ),
+        ),
+        BuildError::UnknownKind { id, kind } => src.bad(
+            "particles.kinds",
+            format!(
+                "particle {id} has kind {kind}: allowed kinds below particles.kinds = {}",
+                spec.config.kinds
+            ),
+        ),
+        BuildError::Step(s) => src.bad(
+            "time.dt",
+            format!("the initial forces failed: {s}; check the parameters and the time step"),
+        ),
+        other => Failure::input(format!("{}: cannot build the scene: {other}", src.origin)),
+    }
+}
+
+/// Build the scene into `store`.
+pub fn build<'a>(spec: &Spec, src: &Source, store: &'a mut HeapStore) -> Result<Sim<'a>> {
+    spec.core_scene()
+        .build(store.slices())
+        .map_err(|e| setup_failure(&e, spec, src))
+}
+
+/// The largest flow speed the scene is driven to: the peak of the Newtonian
+/// reverse-Poiseuille profile (core `observe::rpf_newtonian_vx` at `y = Ly/4`), zero
+/// otherwise. Thermal speeds are not included (see docs/cli.md).
+pub fn flow_speed(p: &Params) -> Real {
+    let ly = p.config().box_len[1];
+    let v = sdpd::observe::rpf_newtonian_vx(p, 0.25 * ly);
+    if v < 0.0 { -v } else { v }
+}
+
+/// The time-step limits at the start: `|v|max` the flow speed, the longest bond of
+/// the built state.
+pub fn start_limits(sim: &Sim<'_>) -> Limits {
+    let p = sim.params();
+    p.limits(flow_speed(p), sim.max_bond_length())
+}
+
+/// The time-step limits of the current state (its largest speed and longest bond).
+pub fn current_limits(sim: &Sim<'_>) -> Limits {
+    sim.params().limits(sim.max_speed(), sim.max_bond_length())
+}
+
+/// Resolve `dt_fraction` into `config.dt` with a probe build of the initial state,
+/// and return the storage sizes.
+pub fn resolve(spec: &mut Spec, src: &Source) -> Result<Sizes> {
+    let sizes = sizes(spec, src)?;
+    if let DtRule::Fraction(f) = spec.dt_rule {
+        let binding = {
+            let mut probe = HeapStore::new(sizes);
+            let sim = build(spec, src, &mut probe)?;
+            start_limits(&sim).binding()
+        };
+        let dt = f * binding.1;
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(src.bad(
+                "time.dt_fraction",
+                format!(
+                    "time.dt_fraction = {f} of the binding {} limit {} gives dt = {dt}: allowed a finite dt > 0 (give time.dt instead)",
+                    binding.0, binding.1
+                ),
+            ));
+        }
+        spec.config.dt = dt;
+        Params::new(&spec.config).map_err(|e| crate::scenefile::param_failure(&e, spec, src))?;
+    }
+    Ok(sizes)
+}
+
+/// Refuse a time step above the binding limit at the start unless `force`.
+pub fn check_dt(spec: &Spec, src: &Source, limits: &Limits, force: bool) -> Result<()> {
+    let (name, lim) = limits.binding();
+    let dt = spec.config.dt;
+    if dt > lim && !force {
+        let key = if matches!(spec.dt_rule, DtRule::Fraction(_)) {
+            "time.dt_fraction"
+        } else {
+            "time.dt"
+        };
+        return Err(src.bad(
+            key,
+            format!(
+                "{} = {dt} is above the binding {name} time-step limit {lim:.6e}: allowed time.dt <= {lim:.6e} (or run with --force)",
+                file_key("dt", spec)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Whether the body force is a constant acceleration (the whole box speeds up, so
+/// the sound limit shrinks as the run goes on).
+pub fn accelerates(spec: &Spec) -> bool {
+    matches!(spec.config.body, BodyForce::Constant(_))
+}
