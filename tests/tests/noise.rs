@@ -1,0 +1,162 @@
+//! Sample covariance of each noise variant's pair draw in the frame of `e`, against
+//! the model reference (section 3), and against the matrix definitions
+//! (`dW e`, `S e`, `T e`) the exact sampler replaces.
+
+use sdpd::noise::{NoiseVariant, NormalMethod, Shape, Stream};
+use sdpd::{Real, Vec3};
+
+const DRAWS: u32 = 1_000_000;
+
+/// An orthonormal frame whose first vector is `e`.
+fn frame(e: Vec3, dim: u8) -> [Vec3; 3] {
+    if dim == 2 {
+        return [e, Vec3::new(-e.y, e.x, 0.0), Vec3::new(0.0, 0.0, 1.0)];
+    }
+    let t = if e.x.abs() < 0.9 {
+        Vec3::new(1.0, 0.0, 0.0)
+    } else {
+        Vec3::new(0.0, 1.0, 0.0)
+    };
+    let u = (t - e * e.dot(&t)).normalize();
+    [e, u, e.cross(&u)]
+}
+
+/// Covariance matrix in the frame of `e` of `draw(k, e)` over many keys `k`, with
+/// `e` changing from draw to draw.
+fn covariance(dim: u8, mut draw: impl FnMut(u32, &Vec3) -> Vec3) -> [[f64; 3]; 3] {
+    let mut c = [[0.0f64; 3]; 3];
+    for k in 0..DRAWS {
+        let phi = 0.37 * k as Real;
+        let th = 0.11 * k as Real;
+        let e = if dim == 3 {
+            Vec3::new(th.sin() * phi.cos(), th.sin() * phi.sin(), th.cos())
+        } else {
+            Vec3::new(phi.cos(), phi.sin(), 0.0)
+        };
+        let f = frame(e, dim);
+        let x = draw(k, &e);
+        let p = [
+            x.dot(&f[0]) as f64,
+            x.dot(&f[1]) as f64,
+            x.dot(&f[2]) as f64,
+        ];
+        for a in 0..3 {
+            for b in 0..3 {
+                c[a][b] += p[a] * p[b];
+            }
+        }
+    }
+    for row in &mut c {
+        for v in row.iter_mut() {
+            *v /= DRAWS as f64;
+        }
+    }
+    c
+}
+
+/// The expected diagonal in the frame of `e`, per unit `2 kT gamma dt` of each
+/// variant's own friction coefficient (model reference, section 3: paper
+/// `(2/3, 1/2, 1/2)` and espanol-revenga `(1, 1/2, 1/2)` per unit `A^2 = 4 kT gamma`,
+/// full `(1, 1, 1)`, central one normal along `e`).
+fn expected(v: NoiseVariant, dim: u8) -> [f64; 3] {
+    let z = if dim == 3 { 1.0 } else { 0.0 };
+    match v {
+        NoiseVariant::Paper if dim == 3 => [4.0 / 3.0, 1.0, 1.0],
+        NoiseVariant::Paper | NoiseVariant::Full => [1.0, 1.0, z],
+        NoiseVariant::EspanolRevenga => [2.0, 1.0, z],
+        NoiseVariant::Central => [1.0, 0.0, 0.0],
+    }
+}
+
+fn assert_cov(c: [[f64; 3]; 3], want: [f64; 3], what: &str) {
+    for a in 0..3 {
+        let ok = if want[a] == 0.0 {
+            c[a][a].abs() < 1e-9
+        } else {
+            (c[a][a] / want[a] - 1.0).abs() < 0.01
+        };
+        assert!(
+            ok,
+            "{what}: variance {a} is {}, expected {}",
+            c[a][a], want[a]
+        );
+        for b in 0..3 {
+            if a != b {
+                assert!(
+                    c[a][b].abs() < 0.006,
+                    "{what}: covariance {a}{b} is {}",
+                    c[a][b]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn pair_draws_have_the_reference_covariance() {
+    for method in NormalMethod::ALL {
+        for dim in [2u8, 3] {
+            for v in NoiseVariant::ALL {
+                let shape = Shape::new(v, dim);
+                let c = covariance(dim, |k, e| {
+                    let mut s = Stream::new(11, 0, 5, k, k + 1, method);
+                    shape.sample(&mut s, e)
+                });
+                assert_cov(c, expected(v, dim), &format!("{v:?} {dim}D {method:?}"));
+            }
+        }
+    }
+}
+
+/// A `dim x dim` matrix of iid deviates as rows of 3-vectors (zeros beyond `dim`).
+fn dw(s: &mut Stream, dim: u8) -> [Vec3; 3] {
+    let mut m = [Vec3::zeros(); 3];
+    for row in m.iter_mut().take(dim as usize) {
+        *row = s.normal_vec(dim);
+    }
+    m
+}
+
+fn mat_vec(m: &[Vec3; 3], e: &Vec3) -> Vec3 {
+    Vec3::new(m[0].dot(e), m[1].dot(e), m[2].dot(e))
+}
+
+#[test]
+fn exact_sampler_matches_the_matrix_definitions() {
+    for dim in [2u8, 3] {
+        let d = dim as Real;
+        // Full: dW e, covariance I (units of 2 kT gamma).
+        let full = covariance(dim, |k, e| {
+            let m = dw(
+                &mut Stream::new(3, 0, 1, k, 0, NormalMethod::BoxMuller),
+                dim,
+            );
+            mat_vec(&m, e)
+        });
+        assert_cov(full, expected(NoiseVariant::Full, dim), "dW e");
+        // S = (dW + dW^T)/2, amplitude^2 4 kT gamma: sqrt(2) S e in units of 2 kT gamma.
+        let sym = |k: u32, e: &Vec3, traceless: bool| {
+            let m = dw(
+                &mut Stream::new(3, 0, 2, k, 0, NormalMethod::BoxMuller),
+                dim,
+            );
+            let mut s = [Vec3::zeros(); 3];
+            for a in 0..dim as usize {
+                for b in 0..dim as usize {
+                    s[a][b] = 0.5 * (m[a][b] + m[b][a]);
+                }
+            }
+            if traceless {
+                let tr = (0..dim as usize).map(|a| m[a][a]).sum::<Real>() / d;
+                for a in 0..dim as usize {
+                    s[a][a] -= tr;
+                }
+            }
+            mat_vec(&s, e) * (2.0 as Real).sqrt()
+        };
+        let er = covariance(dim, |k, e| sym(k, e, false));
+        assert_cov(er, expected(NoiseVariant::EspanolRevenga, dim), "S e");
+        let paper = covariance(dim, |k, e| sym(k, e, true));
+        assert_cov(paper, expected(NoiseVariant::Paper, dim), "T e");
+    }
+}
