@@ -156,7 +156,8 @@ impl Params {
         positive("support", cfg.support)?;
         for a in 0..cfg.dim as usize {
             positive(BOX_FIELDS[a], cfg.box_len[a])?;
-            if cfg.box_len[a] < 3.0 * cfg.support {
+            // The same count the cell grid makes: floor(L / h) cells of width >= h.
+            if math::floor(cfg.box_len[a] / cfg.support) < 3.0 {
                 return Err(ParamError::BoxTooSmall {
                     axis: a as u8,
                     length: cfg.box_len[a] as f64,
