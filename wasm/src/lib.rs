@@ -113,6 +113,16 @@ fn text() -> &'static mut Buf<512> {
     unsafe { &mut *addr_of_mut!(TEXT) }
 }
 
+/// The last error message (empty after a successful call), for native callers.
+pub fn message_str() -> &'static str {
+    message().as_str()
+}
+
+/// The text buffer's content, for native callers.
+pub fn text_str() -> &'static str {
+    text().as_str()
+}
+
 fn capacity() -> Sizes {
     Sizes {
         particles: MAX_PARTICLES,
