@@ -42,6 +42,8 @@ fn golden_hash_matches_the_committed_constant() {
     let expected = golden_expected(backend).unwrap();
     let mut st = store();
     let got = golden_run(st.slices()).unwrap_or_else(|e| panic!("{e}"));
+    // Read by tests/ci/suite-portability.sh (run with --nocapture).
+    println!("golden target=x86_64 backend={backend} steps={GOLDEN_STEPS} hash=0x{got:016x}");
     assert!(
         got == expected,
         "golden hash mismatch on x86_64, backend {backend}, {GOLDEN_STEPS} steps:\n  \
@@ -79,7 +81,10 @@ fn the_insertion_order_does_not_change_the_hash() {
 
     let n = parts.len();
     // Reversed, and a fixed stride permutation (7 is coprime with 990).
-    let orders: [Vec<usize>; 2] = [(0..n).rev().collect(), (0..n).map(|k| (k * 7) % n).collect()];
+    let orders: [Vec<usize>; 2] = [
+        (0..n).rev().collect(),
+        (0..n).map(|k| (k * 7) % n).collect(),
+    ];
     for (o, order) in orders.iter().enumerate() {
         let mut st = store();
         let mut b = Builder::new(*reference.params(), st.slices()).unwrap();
@@ -90,7 +95,11 @@ fn the_insertion_order_does_not_change_the_hash() {
             b.add_chain(*c).unwrap();
         }
         let mut sim = b.build().unwrap();
-        assert_eq!(sim.state_hash(), initial, "order {o}: initial state differs");
+        assert_eq!(
+            sim.state_hash(),
+            initial,
+            "order {o}: initial state differs"
+        );
         let got = run_to_hash(&mut sim);
         assert!(
             got == expected,

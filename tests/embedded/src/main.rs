@@ -34,7 +34,14 @@ fn main() -> ! {
     // `&'static mut`: the storage lives in .bss, never on the stack.
     static mut STORE: Store = Store::new();
 
-    let code = match run(STORE) {
+    let painted = stack::paint();
+    let result = run(STORE);
+    hprintln!(
+        "stack: {} bytes used at most (of {} painted)",
+        stack::used(painted),
+        painted.len
+    );
+    let code = match result {
         Ok(()) => debug::EXIT_SUCCESS,
         Err(e) => {
             hprintln!("error: {}", e);
@@ -50,18 +57,68 @@ fn run(store: &mut Store) -> Result<(), GoldenError> {
     let backend = golden_backend();
     let need = golden_scene()?.sizes().map_err(GoldenError::Setup)?;
     hprintln!(
-        "target=thumbv7em-none-eabihf backend={} steps={} particles={} (capacity {}) cells={} bonds={} chains={}",
-        backend,
-        GOLDEN_STEPS,
+        "scene golden: {} particles, {} cells, {} bonds, {} chains; capacity {} particles, {} bytes of storage",
         need.particles,
-        PARTICLES,
         need.cells,
         need.bonds,
-        need.chains
+        need.chains,
+        PARTICLES,
+        core::mem::size_of::<Store>()
     );
     let hash = golden_run(store.slices())?;
-    hprintln!("hash 0x{:016x}", hash);
+    hprintln!(
+        "golden target=thumbv7em-none-eabihf backend={} steps={} hash=0x{:016x}",
+        backend,
+        GOLDEN_STEPS,
+        hash
+    );
     Ok(())
+}
+
+/// Stack high-water mark: fill the free stack below the current stack pointer with
+/// a pattern, and later find the lowest word that was overwritten.
+mod stack {
+    const PATTERN: u32 = 0xdead_beef;
+    /// Bytes painted (the stack grows down from the top of RAM, far from .bss).
+    const PAINT: usize = 64 * 1024;
+
+    /// The painted range.
+    #[derive(Clone, Copy)]
+    pub struct Painted {
+        base: usize,
+        top: usize,
+        pub len: usize,
+    }
+
+    #[inline(never)]
+    pub fn paint() -> Painted {
+        // Everything below the stack pointer of this frame is free.
+        let top = (cortex_m::register::msp::read() as usize - 64) & !3;
+        let base = top - PAINT;
+        let mut a = base;
+        while a < top {
+            // SAFETY: [base, top) is free stack RAM below the live frames
+            // (RAM is 0x20000000..0x20400000, .bss ends below 0x20040000).
+            unsafe { core::ptr::write_volatile(a as *mut u32, PATTERN) };
+            a += 4;
+        }
+        Painted {
+            base,
+            top,
+            len: PAINT,
+        }
+    }
+
+    /// Bytes of the painted range that were written since [`paint`], counted from
+    /// the frame that painted.
+    pub fn used(p: Painted) -> usize {
+        let mut a = p.base;
+        // SAFETY: reads of the painted range, which is RAM.
+        while a < p.top && unsafe { core::ptr::read_volatile(a as *const u32) } == PATTERN {
+            a += 4;
+        }
+        p.top - a
+    }
 }
 
 #[panic_handler]
