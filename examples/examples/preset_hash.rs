@@ -11,6 +11,7 @@
 
 use sdpd::preset;
 use sdpd_cli::HeapStore;
+use std::io::Write;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -40,9 +41,11 @@ fn run(args: &[String]) -> Result<(), String> {
     let t = Instant::now();
     sim.run(steps).map_err(|e| e.to_string())?;
     let secs = t.elapsed().as_secs_f64();
-    println!("state-hash: 0x{:016x}", sim.state_hash());
+    let mut out = std::io::stdout().lock();
+    let write = |e: std::io::Error| format!("cannot write the result: {e}");
+    writeln!(out, "state-hash: 0x{:016x}", sim.state_hash()).map_err(write)?;
     if steps > 0 && secs > 0.0 {
-        println!("steps/s: {:.1}", steps as f64 / secs);
+        writeln!(out, "steps/s: {:.1}", steps as f64 / secs).map_err(write)?;
     }
     Ok(())
 }

@@ -25,8 +25,9 @@ pub const P_DT_FRACTION: u32 = 3;
 pub const P_NOISE: u32 = 4;
 /// Control: kernel, an index into `KernelKind::ALL`.
 pub const P_KERNEL: u32 = 5;
-/// Control: speed-accuracy preset, an index into `NormalMethod::ALL`
-/// (0 Box-Muller normals: accurate; 1 uniform deviates of unit variance: fast).
+/// Control: speed-accuracy preset, an index into `NormalMethod::ALL` (how the
+/// normal deviates of the noise are made: exact ziggurat or Box-Muller, or cheap
+/// uniform deviates of unit variance).
 pub const P_NORMALS: u32 = 6;
 /// Control: beads per chain (rebuilds the scene).
 pub const P_BEADS: u32 = 7;
@@ -52,6 +53,15 @@ pub enum Fail {
         /// The allowed range, in words.
         allowed: &'static str,
     },
+    /// A choice index outside the core's list.
+    Choice {
+        /// The control.
+        field: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// The names of the choices, by index.
+        names: &'static [&'static str],
+    },
     /// The core refused a parameter.
     Param(ParamError),
     /// The core could not set the scene up.
@@ -75,7 +85,7 @@ impl Fail {
     /// The error code returned to JavaScript (0 is success).
     pub fn code(&self) -> i32 {
         match self {
-            Fail::Range { .. } => 1,
+            Fail::Range { .. } | Fail::Choice { .. } => 1,
             Fail::Param(_) => 2,
             Fail::Setup(_) => 3,
             Fail::Capacity { .. } => 4,
@@ -93,6 +103,18 @@ impl fmt::Display for Fail {
                 value,
                 allowed,
             } => write!(f, "{field} = {value} is out of range: allowed {allowed}"),
+            Fail::Choice {
+                field,
+                value,
+                names,
+            } => {
+                write!(f, "{field} = {value} is out of range: allowed")?;
+                for (i, n) in names.iter().enumerate() {
+                    let sep = if i == 0 { "" } else { "," };
+                    write!(f, "{sep} {i} ({n})")?;
+                }
+                Ok(())
+            }
             Fail::Param(e) => e.fmt(f),
             Fail::Setup(e) => e.fmt(f),
             Fail::Capacity {
@@ -260,22 +282,54 @@ pub fn check_scene(scene: &Scene, cap: Sizes) -> Result<Sizes, Fail> {
     Ok(need)
 }
 
-fn index_of(
-    field: &'static str,
-    value: f64,
-    len: usize,
-    allowed: &'static str,
-) -> Result<usize, Fail> {
-    if value >= 0.0 && value < len as f64 && value == (value as usize) as f64 {
+fn is_index(value: f64, len: usize) -> bool {
+    value >= 0.0 && value < len as f64 && value == (value as usize) as f64
+}
+
+fn choice(field: &'static str, value: f64, names: &'static [&'static str]) -> Result<usize, Fail> {
+    if is_index(value, names.len()) {
         Ok(value as usize)
     } else {
-        Err(Fail::Range {
+        Err(Fail::Choice {
             field,
             value,
-            allowed,
+            names,
         })
     }
 }
+
+/// Names of the noise variants, by index.
+pub const NOISE_NAMES: [&str; NoiseVariant::ALL.len()] = {
+    let mut out = [""; NoiseVariant::ALL.len()];
+    let mut i = 0;
+    while i < out.len() {
+        out[i] = NoiseVariant::ALL[i].name();
+        i += 1;
+    }
+    out
+};
+
+/// Names of the kernels, by index.
+pub const KERNEL_NAMES: [&str; KernelKind::ALL.len()] = {
+    let mut out = [""; KernelKind::ALL.len()];
+    let mut i = 0;
+    while i < out.len() {
+        out[i] = KernelKind::ALL[i].name();
+        i += 1;
+    }
+    out
+};
+
+/// Names of the normal-deviate methods, by index.
+pub const NORMALS_NAMES: [&str; NormalMethod::ALL.len()] = {
+    let mut out = [""; NormalMethod::ALL.len()];
+    let mut i = 0;
+    while i < out.len() {
+        out[i] = NormalMethod::ALL[i].name();
+        i += 1;
+    }
+    out
+};
 
 /// The stability limits of a running simulation at its current speeds and bonds:
 /// the name and value of the binding one.
@@ -328,21 +382,14 @@ pub fn change(
             };
             cfg.dt = value as Real * limit;
         }
-        P_NOISE => {
-            let allowed = "0 paper, 1 full, 2 espanol-revenga, 3 central";
-            cfg.noise = NoiseVariant::ALL[index_of("noise", value, 4, allowed)?];
-        }
-        P_KERNEL => {
-            let allowed = "0 lucy, 1 quintic, 2 wendland-c2";
-            cfg.kernel = KernelKind::ALL[index_of("kernel", value, 3, allowed)?];
-        }
+        P_NOISE => cfg.noise = NoiseVariant::ALL[choice("noise", value, &NOISE_NAMES)?],
+        P_KERNEL => cfg.kernel = KernelKind::ALL[choice("kernel", value, &KERNEL_NAMES)?],
         P_NORMALS => {
-            let allowed = "0 accurate (box-muller), 1 fast (uniform)";
-            cfg.normals = NormalMethod::ALL[index_of("speed-accuracy", value, 2, allowed)?];
+            cfg.normals = NormalMethod::ALL[choice("speed-accuracy", value, &NORMALS_NAMES)?]
         }
         P_BEADS => {
-            let beads = index_of("chain length", value, 1 << 20, "an integer 1 to 2^20")?;
-            if beads == 0 {
+            let beads = value as usize;
+            if !is_index(value, 1 << 20) || beads == 0 {
                 return Err(Fail::Range {
                     field: "chain length",
                     value,
@@ -407,9 +454,9 @@ pub fn get(scene: &Scene, sim: Option<&Sim<'_>>, param: u32) -> f64 {
 pub fn choice_name(param: u32, i: u32) -> Option<&'static str> {
     let i = i as usize;
     match param {
-        P_NOISE => NoiseVariant::ALL.get(i).map(|n| n.name()),
-        P_KERNEL => KernelKind::ALL.get(i).map(|k| k.name()),
-        P_NORMALS => NormalMethod::ALL.get(i).map(|m| m.name()),
+        P_NOISE => NOISE_NAMES.get(i).copied(),
+        P_KERNEL => KERNEL_NAMES.get(i).copied(),
+        P_NORMALS => NORMALS_NAMES.get(i).copied(),
         _ => None,
     }
 }

@@ -55,6 +55,12 @@ const numeric = [
   ['beads', P.beads],
   ['seed', P.seed],
 ];
+// The speed-accuracy preset is the way the noise's normal deviates are made.
+const NORMALS_LABELS = {
+  ziggurat: 'exact, fast',
+  'box-muller': 'exact, slower',
+  uniform: 'approximate, fastest',
+};
 const choices = [
   ['noise', P.noise],
   ['kernel', P.kernel],
@@ -104,7 +110,7 @@ function wireControls() {
   for (const p of presets) $('preset').add(new Option(p.name, String(p.index)));
   for (const [id, p] of choices) {
     sim.choices(p).forEach((name, i) => {
-      const label = p === P.normals ? (i === 0 ? `accurate (${name})` : `fast (${name})`) : name;
+      const label = p === P.normals ? `${NORMALS_LABELS[name] ?? ''} (${name})`.trim() : name;
       $(id).add(new Option(label, String(i)));
     });
   }
