@@ -51,6 +51,7 @@ pub mod scene;
 pub mod sdpd;
 pub mod sim;
 pub mod storage;
+mod ziggurat;
 
 /// The working precision: `f64`, or `f32` with the `f32` feature.
 #[cfg(not(feature = "f32"))]

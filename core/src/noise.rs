@@ -82,6 +82,8 @@ impl NoiseVariant {
 /// How standard normal deviates are made from uniform bits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum NormalMethod {
+    /// Marsaglia-Tsang ziggurat: exact normals, usually one 32-bit draw each.
+    Ziggurat,
     /// Box-Muller: exact normals, one `ln`, `sqrt`, `sin`, `cos` per two deviates.
     BoxMuller,
     /// Uniform on `[-sqrt 3, sqrt 3]`: mean 0 and variance 1 but not Gaussian; cheap.
@@ -91,11 +93,16 @@ pub enum NormalMethod {
 
 impl NormalMethod {
     /// Every method.
-    pub const ALL: [NormalMethod; 2] = [NormalMethod::BoxMuller, NormalMethod::Uniform];
+    pub const ALL: [NormalMethod; 3] = [
+        NormalMethod::Ziggurat,
+        NormalMethod::BoxMuller,
+        NormalMethod::Uniform,
+    ];
 
     /// Name used in scene files.
     pub const fn name(self) -> &'static str {
         match self {
+            NormalMethod::Ziggurat => "ziggurat",
             NormalMethod::BoxMuller => "box-muller",
             NormalMethod::Uniform => "uniform",
         }
@@ -121,6 +128,34 @@ pub(crate) const TAG_PAIR: u64 = 0;
 pub(crate) const TAG_JITTER: u64 = 1;
 pub(crate) const TAG_MAXWELL: u64 = 2;
 
+/// The part of a stream key shared by every pair of one step: `(seed, tag, step)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StepKey(u64);
+
+impl StepKey {
+    /// The key of `(seed, tag, step)`.
+    #[inline]
+    pub const fn new(seed: u64, tag: u64, step: u64) -> Self {
+        StepKey(splitmix64(seed ^ splitmix64(tag ^ splitmix64(step))))
+    }
+
+    /// The stream of `(a, b)` under this key: an `XorShiftRng` seeded with
+    /// `s0 = splitmix64(key ^ (a << 32 | b))` and `s1 = splitmix64(s0)`.
+    #[inline(always)]
+    pub fn stream(&self, a: u32, b: u32, method: NormalMethod) -> Stream {
+        let s0 = splitmix64(self.0 ^ (((a as u64) << 32) | b as u64));
+        let s1 = splitmix64(s0);
+        let mut bytes = [0u8; 16];
+        bytes[..8].copy_from_slice(&s0.to_le_bytes());
+        bytes[8..].copy_from_slice(&s1.to_le_bytes());
+        Stream {
+            rng: XorShiftRng::from_seed(bytes),
+            method,
+            spare: None,
+        }
+    }
+}
+
 /// A counter-based random stream keyed by `(seed, tag, step, a, b)`.
 #[derive(Clone, Debug)]
 pub struct Stream {
@@ -140,17 +175,7 @@ impl Stream {
     /// ```
     #[inline]
     pub fn new(seed: u64, tag: u64, step: u64, a: u32, b: u32, method: NormalMethod) -> Self {
-        let k = splitmix64(seed ^ splitmix64(tag ^ splitmix64(step)));
-        let s0 = splitmix64(k ^ (((a as u64) << 32) | b as u64));
-        let s1 = splitmix64(s0);
-        let mut bytes = [0u8; 16];
-        bytes[..8].copy_from_slice(&s0.to_le_bytes());
-        bytes[8..].copy_from_slice(&s1.to_le_bytes());
-        Stream {
-            rng: XorShiftRng::from_seed(bytes),
-            method,
-            spare: None,
-        }
+        StepKey::new(seed, tag, step).stream(a, b, method)
     }
 
     /// A uniform deviate in the open interval `(0, 1)`.
@@ -173,6 +198,7 @@ impl Stream {
     pub fn normal(&mut self) -> Real {
         match self.method {
             NormalMethod::Uniform => (2.0 * self.uniform() - 1.0) * SQRT3,
+            NormalMethod::Ziggurat => crate::ziggurat::normal(&mut self.rng),
             NormalMethod::BoxMuller => {
                 if let Some(z) = self.spare.take() {
                     return z;

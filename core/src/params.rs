@@ -87,7 +87,7 @@ impl Config {
             eta: 5.0,
             kt: 1.0,
             noise: NoiseVariant::EspanolRevenga,
-            normals: NormalMethod::BoxMuller,
+            normals: NormalMethod::Ziggurat,
             body: BodyForce::None,
             fene: Fene {
                 k: 50.0 / (1.4 * 1.4),

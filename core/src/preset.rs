@@ -79,7 +79,7 @@ const fn reduced(dim: u8, n: [u32; 3], body: BodyForce, support: Real) -> Config
         eta: 5.0,
         kt: 1.0,
         noise: NoiseVariant::EspanolRevenga,
-        normals: NormalMethod::BoxMuller,
+        normals: NormalMethod::Ziggurat,
         body,
         fene: Fene {
             k: 50.0 / (1.4 * 1.4),
@@ -116,7 +116,7 @@ const fn table2(n: [u32; 3], body: BodyForce) -> Config {
         eta: 0.015,
         kt: 1.38e-14,
         noise: NoiseVariant::EspanolRevenga,
-        normals: NormalMethod::BoxMuller,
+        normals: NormalMethod::Ziggurat,
         body,
         fene: Fene {
             k: 5.3e-4,

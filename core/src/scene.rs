@@ -150,7 +150,11 @@ impl Lattice {
         let within = k % (nx * ny);
         let row = within / nx;
         let col = within % nx;
-        let iy = if plane.is_multiple_of(2) { row } else { ny - 1 - row };
+        let iy = if plane.is_multiple_of(2) {
+            row
+        } else {
+            ny - 1 - row
+        };
         let ix = if (plane * ny + row).is_multiple_of(2) {
             col
         } else {
@@ -242,7 +246,7 @@ impl Lattice {
             let mut vel = Vec3::zeros();
             if kt > 0.0 {
                 let m = cfg.masses[kind as usize % cfg.masses.len()];
-                let mut g = Stream::new(seed, TAG_MAXWELL, 0, id, 0, NormalMethod::BoxMuller);
+                let mut g = Stream::new(seed, TAG_MAXWELL, 0, id, 0, NormalMethod::Ziggurat);
                 vel = g.normal_vec(if three_d { 3 } else { 2 }) * math::sqrt(kt / m);
             }
             b.add_particle(Particle { id, kind, pos, vel }).map_err(

@@ -21,7 +21,7 @@
 use crate::cells::{CellGrid, min_image};
 use crate::error::{Quantity, StepError};
 use crate::fene::Bond;
-use crate::noise::{NoiseVariant, Shape, Stream, TAG_PAIR};
+use crate::noise::{NoiseVariant, Shape, StepKey, TAG_PAIR};
 use crate::params::{BodyForce, Params};
 use crate::{Real, Vec3, math};
 
@@ -166,7 +166,7 @@ fn pairs<const FRICTION: u8, const NOISE: bool>(
     // Noise amplitude: sqrt(2 kT gamma / dt) times the covariance shape.
     let shape = Shape::new(cfg.noise, dim);
     let two_kt_dt = 2.0 * cfg.kt / cfg.dt;
-    let seed = cfg.seed;
+    let key = StepKey::new(cfg.seed, TAG_PAIR, step);
     let normals = cfg.normals;
     let (pterm, inv_d) = (&*w.pterm, &*w.inv_d);
     let force = &mut *w.force;
@@ -202,7 +202,7 @@ fn pairs<const FRICTION: u8, const NOISE: bool>(
             if NOISE {
                 let (a, b) = (st.id[i], st.id[j]);
                 let (lo, hi, sgn) = if a < b { (a, b, 1.0) } else { (b, a, -1.0) };
-                let mut s = Stream::new(seed, TAG_PAIR, step, lo, hi, normals);
+                let mut s = key.stream(lo, hi, normals);
                 fij += shape.sample(&mut s, &e) * (sgn * math::sqrt(two_kt_dt * gamma));
             }
             force[i] += fij;

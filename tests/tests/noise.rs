@@ -160,3 +160,54 @@ fn exact_sampler_matches_the_matrix_definitions() {
         assert_cov(paper, expected(NoiseVariant::Paper, dim), "T e");
     }
 }
+
+#[test]
+fn normal_methods_have_their_documented_moments() {
+    // Exact normals: kurtosis 3, P(|x| > 2) = 0.04550, P(|x| > 3.5) = 4.65e-4 (the
+    // ziggurat's tail path starts at 3.44). Variance-matched uniform: kurtosis 9/5,
+    // nothing beyond sqrt 3.
+    let n = 2_000_000u32;
+    for method in NormalMethod::ALL {
+        let (mut m2, mut m4, mut over2, mut over35, mut m1) = (0.0f64, 0.0f64, 0u32, 0u32, 0.0f64);
+        for k in 0..n / 2 {
+            let mut s = Stream::new(99, 0, 1, k, 0, method);
+            for _ in 0..2 {
+                let x = s.normal() as f64;
+                m1 += x;
+                m2 += x * x;
+                m4 += x * x * x * x;
+                over2 += (x.abs() > 2.0) as u32;
+                over35 += (x.abs() > 3.5) as u32;
+            }
+        }
+        let nf = n as f64;
+        let (mean, var, kurt) = (m1 / nf, m2 / nf, (m4 / nf) / (m2 / nf).powi(2));
+        let (p2, p35) = (over2 as f64 / nf, over35 as f64 / nf);
+        println!(
+            "{method:?}: mean {mean:.4} var {var:.4} kurtosis {kurt:.3} P(>2) {p2:.5} P(>3.5) {p35:.2e}"
+        );
+        assert!(
+            mean.abs() < 0.003 && (var - 1.0).abs() < 0.005,
+            "{method:?}: mean {mean}, variance {var}"
+        );
+        match method {
+            NormalMethod::Uniform => {
+                assert!(
+                    (kurt - 1.8).abs() < 0.01 && p2 == 0.0,
+                    "{method:?}: kurtosis {kurt}"
+                )
+            }
+            _ => {
+                assert!((kurt - 3.0).abs() < 0.03, "{method:?}: kurtosis {kurt}");
+                assert!(
+                    (p2 / 0.0455 - 1.0).abs() < 0.02,
+                    "{method:?}: P(|x| > 2) = {p2}"
+                );
+                assert!(
+                    (p35 / 4.65e-4 - 1.0).abs() < 0.1,
+                    "{method:?}: P(|x| > 3.5) = {p35}"
+                );
+            }
+        }
+    }
+}
