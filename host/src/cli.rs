@@ -271,7 +271,6 @@ fn cmd_run(a: &RunArgs) -> Result<()> {
     let (spec, src, sizes) = load(arg, &sets)?;
     let out = outputs(&a.out, default_trace(&spec.name));
     check_distinct(&out)?;
-    run::probe_outputs(&out)?;
     let mut store = HeapStore::new(sizes);
     let mut sim = setup::build(&spec, &src, &mut store)?;
     let limits = start_limits(&sim);
@@ -344,10 +343,6 @@ fn cmd_resume(a: &ResumeArgs) -> Result<()> {
     let default = Path::new("out").join(format!("{}-from-{}.mcap", spec.name, ck.step));
     let out = outputs(&a.out, default);
     check_distinct(&out)?;
-    if same_path(&out.checkpoint, &a.checkpoint_file) {
-        // Writing over the checkpoint being resumed is fine: it is kept as .prev.
-    }
-    run::probe_outputs(&out)?;
     let mut store = HeapStore::new(sizes);
     let mut sim = ck
         .restore(params, &mut store)

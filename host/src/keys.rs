@@ -117,7 +117,7 @@ pub const KEYS: &[Key] = &[
         "kernel.kind",
         "string",
         "-",
-        "\"lucy\", \"quintic\" or \"wendland-c2\"",
+        "(the core's names, see `allowed_values`)",
         "smoothing kernel",
     ),
     key(
@@ -174,14 +174,14 @@ pub const KEYS: &[Key] = &[
         "noise.variant",
         "string",
         "-",
-        "\"paper\", \"full\", \"espanol-revenga\" or \"central\"",
+        "(the core's names, see `allowed_values`)",
         "thermal-noise scheme (PHYSICS.md section 3)",
     ),
     key(
         "noise.normals",
         "string",
         "-",
-        "\"box-muller\" or \"uniform\"",
+        "(the core's names, see `allowed_values`)",
         "how normal deviates are made",
     ),
     key(
@@ -290,10 +290,38 @@ pub fn find(path: &str) -> Option<&'static Key> {
     KEYS.iter().find(|k| k.path == base)
 }
 
+fn quoted(names: impl Iterator<Item = &'static str>) -> String {
+    let v: Vec<String> = names.map(|n| format!("\"{n}\"")).collect();
+    match v.len() {
+        0 => String::new(),
+        1 => v[0].clone(),
+        n => format!("{} or {}", v[..n - 1].join(", "), v[n - 1]),
+    }
+}
+
+/// The names a key of the core's enums takes, from the core's own lists (so a
+/// variant added to the core shows up here): `"a", "b" or "c"`.
+pub fn choices(path: &str) -> Option<String> {
+    use sdpd::kernel::KernelKind;
+    use sdpd::noise::{NoiseVariant, NormalMethod};
+    match path {
+        "kernel.kind" => Some(quoted(KernelKind::ALL.iter().map(|k| k.name()))),
+        "noise.variant" => Some(quoted(NoiseVariant::ALL.iter().map(|k| k.name()))),
+        "noise.normals" => Some(quoted(NormalMethod::ALL.iter().map(|k| k.name()))),
+        _ => None,
+    }
+}
+
+/// The allowed values of `path` in words.
+pub fn allowed_values(path: &str) -> Option<String> {
+    let base = path.split('[').next().unwrap_or(path);
+    choices(base).or_else(|| find(base).map(|k| k.allowed.to_string()))
+}
+
 /// `allowed <range>` for `path`, or an empty string for an unknown path.
 pub fn allowed(path: &str) -> String {
-    match find(path) {
-        Some(k) => format!("allowed {}", k.allowed),
+    match allowed_values(path) {
+        Some(a) => format!("allowed {a}"),
         None => String::new(),
     }
 }
@@ -307,7 +335,9 @@ pub fn markdown_table() -> String {
             k.path,
             k.ty,
             k.unit,
-            k.allowed.replace('|', "\\|"),
+            allowed_values(k.path)
+                .unwrap_or_default()
+                .replace('|', "\\|"),
             k.about
         );
     }

@@ -5,6 +5,10 @@ use crate::scenefile::{DtRule, Spec};
 use sdpd::{BodyForce, Real};
 use std::fmt::Write as _;
 
+fn choices(path: &str) -> String {
+    crate::keys::choices(path).unwrap_or_default()
+}
+
 /// A float as TOML that parses back to exactly `x`.
 pub fn real(x: Real) -> String {
     let short = format!("{x:?}");
@@ -114,11 +118,7 @@ fn render(spec: &Spec, physics_only: bool) -> String {
     d.kv("bead_kind", l.bead_kind.to_string(), "");
 
     d.table("kernel");
-    d.kv(
-        "kind",
-        s(c.kernel.name()),
-        "\"lucy\", \"quintic\" or \"wendland-c2\"",
-    );
+    d.kv("kind", s(c.kernel.name()), &choices("kernel.kind"));
     d.kv(
         "support",
         real(c.support),
@@ -145,16 +145,8 @@ fn render(spec: &Spec, physics_only: bool) -> String {
     );
 
     d.table("noise");
-    d.kv(
-        "variant",
-        s(c.noise.name()),
-        "\"paper\", \"full\", \"espanol-revenga\" or \"central\"",
-    );
-    d.kv(
-        "normals",
-        s(c.normals.name()),
-        "\"box-muller\" or \"uniform\"",
-    );
+    d.kv("variant", s(c.noise.name()), &choices("noise.variant"));
+    d.kv("normals", s(c.normals.name()), &choices("noise.normals"));
 
     d.table("body");
     match c.body {
