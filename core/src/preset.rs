@@ -87,7 +87,8 @@ const fn reduced(dim: u8, n: [u32; 3], body: BodyForce, support: Real) -> Config
         },
         kinds: 2,
         masses: [1.0; MAX_KINDS],
-        dt: 0.02,
+        // 0.25 dx / (c + |v|max) with thermal speeds up to ~4 sqrt(kT/m): 0.018.
+        dt: 0.015,
         lambda: 0.5,
         seed: 1,
     }
@@ -183,7 +184,9 @@ pub const PRESETS: [Scene; 11] = [
         units: Units::Reduced,
         config: {
             let mut c = reduced(3, [44, 44, 44], BodyForce::None, 2.7);
-            c.dt = 0.025;
+            // The reference set's 0.025 exceeds the sound limit once thermal speeds
+            // count (0.25 dx / (c + |v|max) ~ 0.018); 0.018 sits just below it.
+            c.dt = 0.018;
             c
         },
         lattice: lattice([44, 44, 44], 1.0, 1, 20, Placement::Spread),

@@ -118,19 +118,12 @@ pub(crate) fn forces(
     density(p, grid, st, w, step)?;
     let n = st.pos.len();
     w.force[..n].fill(Vec3::zeros());
-    let noise = p.config().kt > 0.0;
-    match (p.config().noise, noise) {
-        (NoiseVariant::Paper | NoiseVariant::Full, false) => {
-            pairs::<MORRIS, false>(p, grid, st, w, step)
-        }
-        (NoiseVariant::Paper | NoiseVariant::Full, true) => {
-            pairs::<MORRIS, true>(p, grid, st, w, step)
-        }
-        (NoiseVariant::EspanolRevenga, false) => pairs::<ER, false>(p, grid, st, w, step),
-        (NoiseVariant::EspanolRevenga, true) => pairs::<ER, true>(p, grid, st, w, step),
-        (NoiseVariant::Central, false) => pairs::<CENTRAL, false>(p, grid, st, w, step),
-        (NoiseVariant::Central, true) => pairs::<CENTRAL, true>(p, grid, st, w, step),
-    }
+    let force = &mut *w.force;
+    let dens = Dens { pterm: w.pterm, inv_d: w.inv_d, order: &w.order[..n], cell_start: w.cell_start };
+    pair_forces(p, grid, st, dens, step, |i, j, _, fij| {
+        force[i] += *fij;
+        force[j] -= *fij;
+    });
     if !st.bonds.is_empty() {
         bonds(p, st, w.force, step)?;
     }
@@ -148,13 +141,48 @@ pub(crate) fn forces(
     Ok(())
 }
 
-#[inline(always)]
-fn pairs<const FRICTION: u8, const NOISE: bool>(
+/// Densities and cell order of one evaluation, read-only.
+#[derive(Clone, Copy)]
+pub(crate) struct Dens<'s> {
+    pub pterm: &'s [Real],
+    pub inv_d: &'s [Real],
+    pub order: &'s [u32],
+    pub cell_start: &'s [u32],
+}
+
+/// Visit every pair within the support with its total pair force on `i`
+/// (pressure, friction and noise) as `sink(i, j, r_ij, f_ij)`; `-f_ij` acts on `j`.
+pub(crate) fn pair_forces<S: FnMut(usize, usize, &Vec3, &Vec3)>(
     p: &Params,
     grid: &CellGrid,
     st: State<'_>,
-    w: &mut Work<'_>,
+    d: Dens<'_>,
     step: u64,
+    sink: S,
+) {
+    let noise = p.config().kt > 0.0;
+    match (p.config().noise, noise) {
+        (NoiseVariant::Paper | NoiseVariant::Full, false) => {
+            pairs::<MORRIS, false, S>(p, grid, st, d, step, sink)
+        }
+        (NoiseVariant::Paper | NoiseVariant::Full, true) => {
+            pairs::<MORRIS, true, S>(p, grid, st, d, step, sink)
+        }
+        (NoiseVariant::EspanolRevenga, false) => pairs::<ER, false, S>(p, grid, st, d, step, sink),
+        (NoiseVariant::EspanolRevenga, true) => pairs::<ER, true, S>(p, grid, st, d, step, sink),
+        (NoiseVariant::Central, false) => pairs::<CENTRAL, false, S>(p, grid, st, d, step, sink),
+        (NoiseVariant::Central, true) => pairs::<CENTRAL, true, S>(p, grid, st, d, step, sink),
+    }
+}
+
+#[inline(always)]
+fn pairs<const FRICTION: u8, const NOISE: bool, S: FnMut(usize, usize, &Vec3, &Vec3)>(
+    p: &Params,
+    grid: &CellGrid,
+    st: State<'_>,
+    d: Dens<'_>,
+    step: u64,
+    mut sink: S,
 ) {
     let cfg = p.config();
     let k = p.kernel();
@@ -168,13 +196,11 @@ fn pairs<const FRICTION: u8, const NOISE: bool>(
     let two_kt_dt = 2.0 * cfg.kt / cfg.dt;
     let key = StepKey::new(cfg.seed, TAG_PAIR, step);
     let normals = cfg.normals;
-    let (pterm, inv_d) = (&*w.pterm, &*w.inv_d);
-    let force = &mut *w.force;
-    let n = st.pos.len();
+    let (pterm, inv_d) = (d.pterm, d.inv_d);
     grid.for_each_pair(
         st.pos,
-        &w.order[..n],
-        w.cell_start,
+        d.order,
+        d.cell_start,
         k.support(),
         |i, j, rij, r2| {
             let fk = k.f(math::sqrt(r2));
@@ -205,13 +231,26 @@ fn pairs<const FRICTION: u8, const NOISE: bool>(
                 let mut s = key.stream(lo, hi, normals);
                 fij += shape.sample(&mut s, &e) * (sgn * math::sqrt(two_kt_dt * gamma));
             }
-            force[i] += fij;
-            force[j] -= fij;
+            sink(i, j, &rij, &fij);
         },
     );
 }
 
 fn bonds(p: &Params, st: State<'_>, force: &mut [Vec3], step: u64) -> Result<(), StepError> {
+    bond_forces(p, st, step, |a, c, _, f| {
+        force[a] += *f;
+        force[c] -= *f;
+    })
+}
+
+/// Visit every FENE bond `(a, b)` with `r_ab` and the force on `a` as
+/// `sink(a, b, r_ab, f_ab)`; fails at the first bond at or beyond `R0`.
+pub(crate) fn bond_forces<S: FnMut(usize, usize, &Vec3, &Vec3)>(
+    p: &Params,
+    st: State<'_>,
+    step: u64,
+    mut sink: S,
+) -> Result<(), StepError> {
     let fene = p.config().fene;
     let len = p.config().box_len;
     for (k, b) in st.bonds.iter().enumerate() {
@@ -219,10 +258,7 @@ fn bonds(p: &Params, st: State<'_>, force: &mut [Vec3], step: u64) -> Result<(),
         let r = min_image(st.pos[a] - st.pos[c], &len);
         let r2 = r.norm_squared();
         match fene.force(&r, r2) {
-            Some(f) => {
-                force[a] += f;
-                force[c] -= f;
-            }
+            Some(f) => sink(a, c, &r, &f),
             None => {
                 return Err(StepError::BondBroken {
                     step,
