@@ -83,9 +83,13 @@ if bad:
 print("  " + ", ".join(f"{n} {v}" for n, v in sorted(root)))
 EOF
 
-echo "-- formatting of the cross-target crates"
+echo "-- format and clippy of the cross-target crates (not workspace members)"
 cargo fmt --manifest-path tests/embedded/Cargo.toml --check
 cargo fmt --manifest-path tests/wasi/Cargo.toml --check
+cargo clippy --release --locked -q --manifest-path tests/embedded/Cargo.toml \
+  --target thumbv7em-none-eabihf --target-dir "$tdir/embedded" -- -D warnings
+cargo clippy --release --locked -q --manifest-path tests/wasi/Cargo.toml \
+  --target wasm32-wasip1 --target-dir "$tdir/wasi" -- -D warnings
 
 features() { [ "$1" = f64 ] && echo "" || echo "--features $1"; }
 declare -A hash
@@ -105,13 +109,14 @@ record() { # target backend logfile
 }
 
 for b in "${backends[@]}"; do
-  # shellcheck disable=SC2046
   f=$(features "$b"); sdf=${f:+--features sdpd/$b}
 
   echo "-- x86_64, $b: cargo test (tests/tests/golden.rs)"
   log="$out/x86_64-$b.log"
+  # The same package selection as tests/run-all.sh, so its build is reused.
+  if [ "$b" = f64 ]; then pkgs=(--workspace); else pkgs=(-p sdpd -p sdpd-tests); fi
   # shellcheck disable=SC2086
-  cargo test --release --locked -q -p sdpd-tests --test golden $sdf -- --nocapture \
+  cargo test --release --locked -q "${pkgs[@]}" --test golden $sdf -- --nocapture \
     >"$log" 2>&1 || echo "   cargo test failed (see the table)"
   record x86_64 "$b" "$log"
 
@@ -131,7 +136,7 @@ for b in "${backends[@]}"; do
     --target thumbv7em-none-eabihf --target-dir "$tdir/embedded" $f
   elf="$tdir/embedded/thumbv7em-none-eabihf/release/sdpd-embedded"
   start=$SECONDS
-  timeout 600 qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic \
+  timeout 300 qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic \
     -semihosting-config enable=on,target=native -kernel "$elf" \
     >"$log" 2>&1 || echo "   exit status $?"
   echo "   $(grep -m1 '^scene' "$log" || true) ($((SECONDS - start)) s under QEMU)"
