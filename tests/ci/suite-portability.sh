@@ -139,7 +139,8 @@ for b in "${backends[@]}"; do
   timeout 300 qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic \
     -semihosting-config enable=on,target=native -kernel "$elf" \
     >"$log" 2>&1 || echo "   exit status $?"
-  echo "   $(grep -m1 '^scene' "$log" || true) ($((SECONDS - start)) s under QEMU)"
+  echo "   $(grep -m1 '^scene' "$log" || true)"
+  echo "   $(grep -m1 '^stack' "$log" || true); $((SECONDS - start)) s under QEMU"
   echo "   $(arm-none-eabi-size "$elf" | tail -n1)"
   record thumbv7em-none-eabihf "$b" "$log"
 done
