@@ -179,7 +179,10 @@ pub fn profile(sim: &Sim<'_>, slabs: &mut [Slab]) {
         vol *= cfg.box_len[2];
     }
     for (k, s) in slabs.iter_mut().enumerate() {
-        *s = Slab { y: (k as Real + 0.5) * w, ..Slab::default() };
+        *s = Slab {
+            y: (k as Real + 0.5) * w,
+            ..Slab::default()
+        };
     }
     for (i, (p, v)) in sim.positions().iter().zip(sim.velocities()).enumerate() {
         let mut k = (p.y / w) as usize;
@@ -213,7 +216,11 @@ pub fn profile(sim: &Sim<'_>, slabs: &mut [Slab]) {
 pub fn rpf_vx(rho: Real, g: Real, eta: Real, l: Real, y: Real) -> Real {
     let a = rho * g / (2.0 * eta);
     let h = 0.5 * l;
-    if y <= h { a * y * (h - y) } else { -a * (y - h) * (l - y) }
+    if y <= h {
+        a * y * (h - y)
+    } else {
+        -a * (y - h) * (l - y)
+    }
 }
 
 /// [`rpf_vx`] for the parameters of a scene (`rho = rho0`, `L = Ly`); zero without
@@ -226,4 +233,160 @@ pub fn rpf_newtonian_vx(params: &crate::Params, y: Real) -> Real {
         }
         _ => 0.0,
     }
+}
+
+/// The Irving-Kirkwood pressure tensor of one slab along `y`, in parts.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StressSlab {
+    /// Slab centre.
+    pub y: Real,
+    /// Mean velocity of the particles in the slab.
+    pub mean_v: Vec3,
+    /// `sum m (v - u)(v - u)^T` with `u = mean_v` (kinetic part).
+    pub kinetic: nalgebra::Matrix3<Real>,
+    /// `sum r_ij f_ij^T` of every pair force (pressure, viscous, random, FENE), each
+    /// pair shared among the slabs its segment crosses in proportion to the length
+    /// of segment in each.
+    pub virial: nalgebra::Matrix3<Real>,
+    /// Slab volume (area in 2D).
+    pub volume: Real,
+    /// Particles in the slab.
+    pub count: u32,
+}
+
+impl StressSlab {
+    /// The stress tensor `sigma = -(kinetic + virial) / volume` (the pressure tensor
+    /// with the opposite sign), so that a Newtonian shear flow has
+    /// `sigma_xy = eta dv_x/dy`.
+    pub fn stress(&self) -> nalgebra::Matrix3<Real> {
+        -(self.kinetic + self.virial) / self.volume
+    }
+
+    /// Shear stress: the flux of x-momentum across a plane of constant y,
+    /// `-(sum m u_y u_x + sum r_y f_x) / V`, which balances the body force
+    /// (`d tau_xy / dy = -rho g_x`). The Morris and Español-Revenga frictions are
+    /// not central, so the tensor is not symmetric and the other off-diagonal
+    /// element is a different number.
+    pub fn tau_xy(&self) -> Real {
+        self.stress()[(1, 0)]
+    }
+
+    /// First normal-stress difference `N1 = sigma_xx - sigma_yy`.
+    pub fn n1(&self) -> Real {
+        let s = self.stress();
+        s[(0, 0)] - s[(1, 1)]
+    }
+
+    /// Second normal-stress difference `N2 = sigma_yy - sigma_zz`.
+    pub fn n2(&self) -> Real {
+        let s = self.stress();
+        s[(1, 1)] - s[(2, 2)]
+    }
+}
+
+/// Fill `slabs` (equal widths across `[0, Ly)`) with the Irving-Kirkwood stress
+/// of the current state. Pair forces are evaluated with the current velocities and
+/// the current step's noise (the step itself used the predicted velocity).
+pub fn stress_profile(sim: &Sim<'_>, slabs: &mut [StressSlab]) {
+    let ns = slabs.len();
+    if ns == 0 {
+        return;
+    }
+    let cfg = sim.params().config();
+    let w = cfg.box_len[1] / ns as Real;
+    let mut vol = cfg.box_len[0] * w;
+    if cfg.dim == 3 {
+        vol *= cfg.box_len[2];
+    }
+    let slab_of = |y: Real| {
+        let k = (y / w) as usize;
+        if k >= ns { ns - 1 } else { k }
+    };
+    for (k, s) in slabs.iter_mut().enumerate() {
+        *s = StressSlab {
+            y: (k as Real + 0.5) * w,
+            volume: vol,
+            ..StressSlab::default()
+        };
+    }
+    for (p, v) in sim.positions().iter().zip(sim.velocities()) {
+        let s = &mut slabs[slab_of(p.y)];
+        s.mean_v += v;
+        s.count += 1;
+    }
+    for s in slabs.iter_mut() {
+        if s.count > 0 {
+            s.mean_v /= s.count as Real;
+        }
+    }
+    for (i, (p, v)) in sim.positions().iter().zip(sim.velocities()).enumerate() {
+        let s = &mut slabs[slab_of(p.y)];
+        let d = v - s.mean_v;
+        s.kinetic += d * d.transpose() * sim.mass(i);
+    }
+    let pos = sim.positions();
+    let mut share = |j: usize, rij: &Vec3, fij: &Vec3| {
+        let m = rij * fij.transpose();
+        let y0 = pos[j].y;
+        let y1 = y0 + rij.y;
+        let (lo, hi) = if y0 <= y1 { (y0, y1) } else { (y1, y0) };
+        if hi <= lo {
+            slabs[slab_of(y0)].virial += m;
+            return;
+        }
+        let k0 = math::floor(lo / w) as i64;
+        let k1 = math::floor(hi / w) as i64;
+        for k in k0..=k1 {
+            let a = math::max(lo, k as Real * w);
+            let b = math::min(hi, (k + 1) as Real * w);
+            if b > a {
+                let nsi = ns as i64;
+                let idx = ((k % nsi) + nsi) % nsi;
+                slabs[idx as usize].virial += m * ((b - a) / (hi - lo));
+            }
+        }
+    };
+    sim.for_each_pair_force(|_, j, rij, fij| share(j, rij, fij));
+    sim.for_each_bond_force(|_, b, rab, fab| share(b, rab, fab));
+}
+
+/// Rouse modes `X_p = (1/N) sum_n cos(p pi (n - 1/2) / N) r_n` (`n = 1..N`,
+/// unwrapped positions) of chain `c`, for `p = 1..=modes.len()`.
+pub fn rouse_modes(sim: &Sim<'_>, c: usize, modes: &mut [Vec3]) {
+    let n = sim.chains()[c].len as Real;
+    modes.fill(Vec3::zeros());
+    for_each_unwrapped(sim, c, |k, r| {
+        for (p, x) in modes.iter_mut().enumerate() {
+            let arg = (p + 1) as Real * math::PI * (k as Real + 0.5) / n;
+            *x += r * (math::cos(arg) / n);
+        }
+    });
+}
+
+/// Single-chain structure factor `S(k) = (1/N) sum_ij sin(k r_ij)/(k r_ij)` (`i = j`
+/// included) of chain `c` at each wave number in `ks`, into `out`. `scratch` must
+/// hold the chain's beads; returns `false` (and leaves `out` alone) otherwise.
+pub fn structure_factor(
+    sim: &Sim<'_>,
+    c: usize,
+    ks: &[Real],
+    scratch: &mut [Vec3],
+    out: &mut [Real],
+) -> bool {
+    let n = sim.chains()[c].len as usize;
+    if scratch.len() < n || out.len() < ks.len() {
+        return false;
+    }
+    for_each_unwrapped(sim, c, |k, r| scratch[k] = r);
+    for (q, o) in ks.iter().zip(out.iter_mut()) {
+        let mut sum = 0.0;
+        for i in 0..n {
+            for j in i + 1..n {
+                let x = *q * (scratch[i] - scratch[j]).norm();
+                sum += if x > 0.0 { math::sin(x) / x } else { 1.0 };
+            }
+        }
+        *o = 1.0 + 2.0 * sum / n as Real;
+    }
+    true
 }

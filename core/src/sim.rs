@@ -355,6 +355,36 @@ impl<'a> Sim<'a> {
         sdpd::forces(&self.params, &self.grid, st, &mut w, self.step)
     }
 
+    fn current(&self) -> State<'_> {
+        State {
+            id: &self.s.id[..self.n],
+            kind: &self.s.kind[..self.n],
+            pos: &self.s.pos[..self.n],
+            vel: &self.s.vel[..self.n],
+            bonds: &self.s.bonds[..self.nb],
+        }
+    }
+
+    /// Visit every interacting pair of the current state with its total SDPD pair
+    /// force on `i` (pressure, friction with the current velocities, and the noise
+    /// of the current step, identical to the step's draws) as `f(i, j, r_ij, f_ij)`.
+    pub fn for_each_pair_force(&self, f: impl FnMut(usize, usize, &Vec3, &Vec3)) {
+        let d = sdpd::Dens {
+            pterm: &self.s.pterm[..self.n],
+            inv_d: &self.s.inv_d[..self.n],
+            order: &self.s.order[..self.n],
+            cell_start: self.s.cell_start,
+        };
+        sdpd::pair_forces(&self.params, &self.grid, self.current(), d, self.step, f);
+    }
+
+    /// Visit every bond of the current state with its FENE force on `a` as
+    /// `f(a, b, r_ab, f_ab)`.
+    pub fn for_each_bond_force(&self, f: impl FnMut(usize, usize, &Vec3, &Vec3)) {
+        // Bonds of a built or stepped state are shorter than R0.
+        let _ = sdpd::bond_forces(&self.params, self.current(), self.step, f);
+    }
+
     /// Recompute densities (and the cell list) for the current positions.
     pub(crate) fn refresh_density(&mut self) -> Result<(), crate::StepError> {
         let s = &mut self.s;

@@ -10,8 +10,13 @@ if [ -n "$bad" ]; then
   echo "$bad"
   exit 1
 fi
-if grep -rnE 'fast-math|fast_math|\bmul_add\b' --include=Cargo.toml --include='*.rs' core host wasm examples tests/src tests/tests 2>/dev/null | grep -v 'clippy.toml'; then
-  echo "fast-math or mul_add found"
+# No fused multiply-add anywhere in code, and no fast-math or FMA code generation
+# flags in any manifest or cargo configuration.
+fma=$(grep -rnE '\.mul_add\(' --include='*.rs' core host wasm examples tests | grep -vE '^\S+:\s*(//|///)' || true)
+flags=$(grep -rnE 'fast-math|fast_math|target-feature=\+fma|target-cpu=native' --include='Cargo.toml' --include='config.toml' --include='config' . 2>/dev/null | grep -v '/target/' || true)
+if [ -n "$fma$flags" ]; then
+  echo "fused multiply-add or fast-math found:"
+  echo "$fma$flags"
   exit 1
 fi
 echo "static checks passed"
