@@ -88,7 +88,10 @@ mod tests {
             let x: Real = 1.03;
             let a = ratio_pow(x, g as Real);
             let b = math::pow(x, g as Real);
-            assert!(math::abs(a - b) < 20.0 * math::max(math::ACCURACY, 1e-6) * b, "gamma {g}");
+            assert!(
+                math::abs(a - b) < 20.0 * math::max(math::ACCURACY, 1e-6) * b,
+                "gamma {g}"
+            );
         }
         assert!(math::abs(ratio_pow(1.1, 2.5) - math::pow(1.1, 2.5)) < 1e-9 + math::ACCURACY);
     }

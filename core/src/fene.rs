@@ -82,7 +82,11 @@ mod tests {
         for i in 1..13 {
             let r = i as Real * 0.1;
             let h: Real = if cfg!(feature = "f32") { 2e-3 } else { 1e-4 };
-            let tol: Real = if cfg!(feature = "f32") { 2e-2 + 2.0 * math::ACCURACY } else { 1e-4 };
+            let tol: Real = if cfg!(feature = "f32") {
+                2e-2 + 2.0 * math::ACCURACY
+            } else {
+                1e-4
+            };
             let du = (f.energy(r + h) - f.energy(r - h)) / (2.0 * h);
             let v = Vec3::new(r, 0.0, 0.0);
             let fx = f.force(&v, r * r).unwrap().x;

@@ -119,7 +119,12 @@ pub(crate) fn forces(
     let n = st.pos.len();
     w.force[..n].fill(Vec3::zeros());
     let force = &mut *w.force;
-    let dens = Dens { pterm: w.pterm, inv_d: w.inv_d, order: &w.order[..n], cell_start: w.cell_start };
+    let dens = Dens {
+        pterm: w.pterm,
+        inv_d: w.inv_d,
+        order: &w.order[..n],
+        cell_start: w.cell_start,
+    };
     pair_forces(p, grid, st, dens, step, |i, j, _, fij| {
         force[i] += *fij;
         force[j] -= *fij;
