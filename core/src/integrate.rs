@@ -17,8 +17,9 @@
 use crate::cells::wrap_coord;
 use crate::error::{Quantity, StepError};
 use crate::math;
-use crate::sdpd::{self, State, Work};
+use crate::sdpd;
 use crate::sim::Sim;
+use crate::storage::Eval;
 
 impl Sim<'_> {
     /// Advance one time step.
@@ -47,22 +48,7 @@ impl Sim<'_> {
             s.pos_next[i] = x;
             s.vel_next[i] = s.vel[i] + a * (lam * dt);
         }
-        let st = State {
-            id: &s.id[..n],
-            kind: &s.kind[..n],
-            pos: &s.pos_next[..n],
-            vel: &s.vel_next[..n],
-            bonds: &s.bonds[..self.nb],
-        };
-        let mut w = Work {
-            force: s.force_next,
-            dens: s.dens,
-            inv_d: s.inv_d,
-            pterm: s.pterm,
-            cell_of: s.cell_of,
-            order: s.order,
-            cell_start: s.cell_start,
-        };
+        let (st, mut w) = self.s.split(n, self.nb, Eval::Next);
         let res = sdpd::forces(&self.params, &self.grid, st, &mut w, next);
         let res = res.and_then(|()| {
             let limit = 10.0 * cfg.eos.sound_speed();

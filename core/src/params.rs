@@ -67,38 +67,10 @@ pub struct Config {
 impl Config {
     /// The reduced-unit single-chain set of the model reference (dx = m = kT = rho0
     /// = 1, `eta = 5`, `c = 10`, Lucy `h = 2.7`, `R0 = 1.4`, `k = 50 kT/R0^2`,
-    /// `dt = 0.025`) in a 3D box of `n` lattice sites per side.
+    /// `dt = 0.015`, below the sound limit with thermal speeds) in a 3D box of `n`
+    /// lattice sites per side.
     pub fn reduced(n: u32) -> Self {
-        let gamma = 7.0;
-        let p0 = Eos::p0_for_sound_speed(1.0, 10.0, gamma);
-        let l = n as Real;
-        Config {
-            dim: 3,
-            box_len: [l, l, l],
-            dx: 1.0,
-            kernel: KernelKind::Lucy,
-            support: 2.7,
-            eos: Eos {
-                p0,
-                rho0: 1.0,
-                gamma,
-                b: -p0,
-            },
-            eta: 5.0,
-            kt: 1.0,
-            noise: NoiseVariant::EspanolRevenga,
-            normals: NormalMethod::Ziggurat,
-            body: BodyForce::None,
-            fene: Fene {
-                k: 50.0 / (1.4 * 1.4),
-                r0: 1.4,
-            },
-            kinds: 2,
-            masses: [1.0; MAX_KINDS],
-            dt: 0.025,
-            lambda: 0.5,
-            seed: 1,
-        }
+        crate::preset::reduced(3, [n, n, n], BodyForce::None, 2.7)
     }
 }
 

@@ -61,7 +61,7 @@ const fn lattice(n: [u32; 3], dx: Real, chains: u32, beads: u32, placement: Plac
 
 /// Reduced-unit parameters (model reference, section 7) for a lattice `n` in `dim`
 /// dimensions.
-const fn reduced(dim: u8, n: [u32; 3], body: BodyForce, support: Real) -> Config {
+pub(crate) const fn reduced(dim: u8, n: [u32; 3], body: BodyForce, support: Real) -> Config {
     let gamma = 7.0;
     let p0 = 1.0 * 10.0 * 10.0 / gamma;
     Config {

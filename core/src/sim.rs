@@ -9,8 +9,8 @@ use crate::cells::{CellGrid, min_image, wrap_coord};
 use crate::error::{BuildError, CapacityError};
 use crate::fene::Bond;
 use crate::params::Params;
-use crate::sdpd::{self, State, Work};
-use crate::storage::{Chain, Sizes, Slices};
+use crate::sdpd::{self, State};
+use crate::storage::{Chain, Eval, Sizes, Slices};
 use crate::{Real, Vec3, math};
 
 /// One particle to add.
@@ -335,23 +335,7 @@ pub struct Sim<'a> {
 
 impl<'a> Sim<'a> {
     fn initial_forces(&mut self) -> Result<(), crate::StepError> {
-        let s = &mut self.s;
-        let st = State {
-            id: &s.id[..self.n],
-            kind: &s.kind[..self.n],
-            pos: &s.pos[..self.n],
-            vel: &s.vel[..self.n],
-            bonds: &s.bonds[..self.nb],
-        };
-        let mut w = Work {
-            force: s.force,
-            dens: s.dens,
-            inv_d: s.inv_d,
-            pterm: s.pterm,
-            cell_of: s.cell_of,
-            order: s.order,
-            cell_start: s.cell_start,
-        };
+        let (st, mut w) = self.s.split(self.n, self.nb, Eval::Current);
         sdpd::forces(&self.params, &self.grid, st, &mut w, self.step)
     }
 
@@ -387,23 +371,7 @@ impl<'a> Sim<'a> {
 
     /// Recompute densities (and the cell list) for the current positions.
     pub(crate) fn refresh_density(&mut self) -> Result<(), crate::StepError> {
-        let s = &mut self.s;
-        let st = State {
-            id: &s.id[..self.n],
-            kind: &s.kind[..self.n],
-            pos: &s.pos[..self.n],
-            vel: &s.vel[..self.n],
-            bonds: &s.bonds[..self.nb],
-        };
-        let mut w = Work {
-            force: s.force_next,
-            dens: s.dens,
-            inv_d: s.inv_d,
-            pterm: s.pterm,
-            cell_of: s.cell_of,
-            order: s.order,
-            cell_start: s.cell_start,
-        };
+        let (st, mut w) = self.s.split(self.n, self.nb, Eval::CurrentScratch);
         sdpd::density(&self.params, &self.grid, st, &mut w, self.step)
     }
 

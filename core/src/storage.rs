@@ -8,6 +8,7 @@
 //! `p/d^2`, a cell index and a slot of the cell order: 181 bytes in f64, 97 in f32.
 
 use crate::fene::Bond;
+use crate::sdpd::{State, Work};
 use crate::{Real, Vec3};
 
 /// A chain: `len` beads with consecutive ids starting at `first`, bonded in order.
@@ -70,7 +71,48 @@ pub struct Slices<'a> {
     pub chains: &'a mut [Chain],
 }
 
+/// Which state a force evaluation reads and where its forces go.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Eval {
+    /// The current state, forces into `force`.
+    Current,
+    /// The current state, forces into the spare `force_next`.
+    CurrentScratch,
+    /// The candidate state (`pos_next`, `vel_next`), forces into `force_next`.
+    Next,
+}
+
 impl Slices<'_> {
+    /// Split into the read-only state and the work arrays of one force evaluation
+    /// over the first `n` particles and `nb` bonds.
+    pub(crate) fn split(&mut self, n: usize, nb: usize, which: Eval) -> (State<'_>, Work<'_>) {
+        let (pos, vel) = match which {
+            Eval::Next => (&self.pos_next[..n], &self.vel_next[..n]),
+            _ => (&self.pos[..n], &self.vel[..n]),
+        };
+        let force = match which {
+            Eval::Current => &mut *self.force,
+            _ => &mut *self.force_next,
+        };
+        let st = State {
+            id: &self.id[..n],
+            kind: &self.kind[..n],
+            pos,
+            vel,
+            bonds: &self.bonds[..nb],
+        };
+        let w = Work {
+            force,
+            dens: self.dens,
+            inv_d: self.inv_d,
+            pterm: self.pterm,
+            cell_of: self.cell_of,
+            order: self.order,
+            cell_start: self.cell_start,
+        };
+        (st, w)
+    }
+
     /// The capacities these slices provide.
     pub fn sizes(&self) -> Sizes {
         Sizes {
