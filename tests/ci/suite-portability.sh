@@ -116,9 +116,15 @@ for b in "${backends[@]}"; do
   # The same package selection as tests/run-all.sh, so its build is reused.
   if [ "$b" = f64 ]; then pkgs=(--workspace); else pkgs=(-p sdpd -p sdpd-tests); fi
   # shellcheck disable=SC2086
+  ok=1
   cargo test --release --locked -q "${pkgs[@]}" --test golden $sdf -- --nocapture \
-    >"$log" 2>&1 || echo "   cargo test failed (see the table)"
+    >"$log" 2>&1 || ok=0
   record x86_64 "$b" "$log"
+  if [ "$ok" = 0 ]; then
+    # Also the order and seed tests: a failure of any golden test is a mismatch.
+    echo "   cargo test failed:"; grep -E "panicked|^test |FAILED|error" "$log" | sed 's/^/   | /' | head -n 20
+    hash[x86_64/$b]="${hash[x86_64/$b]}(failed)"
+  fi
 
   echo "-- wasm32-wasip1, $b: node tests/wasi/run.mjs"
   log="$out/wasm-$b.log"
@@ -146,16 +152,16 @@ for b in "${backends[@]}"; do
 done
 
 echo
-printf '%-22s %-10s %-20s %s\n' target backend hash result
+printf '%-22s %-10s %-28s %s\n' target backend hash result
 fail=0
 for b in "${backends[@]}"; do
   want=$(expected "$b")
   for t in "${targets[@]}"; do
     got=${hash[$t/$b]}
     if [ "$got" = "$want" ]; then r=OK; else r=MISMATCH; fail=1; fi
-    printf '%-22s %-10s %-20s %s\n' "$t" "$b" "$got" "$r"
+    printf '%-22s %-10s %-28s %s\n' "$t" "$b" "$got" "$r"
   done
-  printf '%-22s %-10s %-20s\n' "(expected)" "$b" "$want"
+  printf '%-22s %-10s %-28s\n' "(expected)" "$b" "$want"
 done
 echo "steps: $steps"
 
