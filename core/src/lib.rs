@@ -60,6 +60,25 @@ pub type Real = f64;
 #[cfg(feature = "f32")]
 pub type Real = f32;
 
+/// The unsigned integer holding the IEEE bits of a [`Real`] (`u64` or `u32`):
+/// `Real::from_bits(RealBits::from_le_bytes(b))` reads back `x.to_bits().to_le_bytes()`.
+#[cfg(not(feature = "f32"))]
+pub type RealBits = u64;
+/// The unsigned integer holding the IEEE bits of a [`Real`] (`u64` or `u32`).
+#[cfg(feature = "f32")]
+pub type RealBits = u32;
+
+/// The numeric backend of this build: `"f64"`, `"f32"` or `"micromath"` (each has
+/// its own golden hash). Dependent crates should read this rather than their own
+/// features, which need not match the core's.
+pub const BACKEND: &str = if cfg!(feature = "micromath") {
+    "micromath"
+} else if cfg!(feature = "f32") {
+    "f32"
+} else {
+    "f64"
+};
+
 /// A 3-vector of [`Real`] (z = 0 in 2D).
 pub type Vec3 = nalgebra::Vector3<Real>;
 
