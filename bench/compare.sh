@@ -52,7 +52,8 @@ sdpd64="$(build "$out/build-f64.log")" || true
 sdpd64_copy="$out/bench-f64"
 cp "$sdpd64" "$sdpd64_copy"
 sdpd32_copy=""
-if sdpd32="$(build "$out/build-f32.log" --features f32)" && [ -n "$sdpd32" ]; then
+# sdpd-cli (HeapStore) reads and writes Real itself: it needs its own f32 feature too.
+if sdpd32="$(build "$out/build-f32.log" --features f32,sdpd-cli/f32)" && [ -n "$sdpd32" ]; then
   sdpd32_copy="$out/bench-f32"
   cp "$sdpd32" "$sdpd32_copy"
 else
@@ -173,7 +174,7 @@ echo "not single-core (for reference):"
 row cont-2 "LAMMPS, 2 MPI ranks (continuity)"
 echo
 echo "commands:"
-echo "  sdpd:   cargo build --release -p sdpd-examples --example bench [--features f32]; bench --steps $SDPD_STEPS --n $N (row \"$ROW\")"
+echo "  sdpd:   cargo build --release -p sdpd-examples --example bench [--features f32,sdpd-cli/f32]; bench --steps $SDPD_STEPS --n $N (row \"$ROW\")"
 echo "  LAMMPS: OMP_NUM_THREADS=1 LD_LIBRARY_PATH=bench/.venv/lib lmp -in bench/lammps/fluid44.lmp -var n $N -var skin $SKIN -var warmup $LMP_WARMUP -var steps $LMP_STEPS -var density cont|sum"
 echo "          (2 ranks: bench/.venv/bin/mpirun -np 2 lmp ...)"
 echo "logs and raw results: $out/"
