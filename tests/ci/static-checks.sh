@@ -12,7 +12,7 @@ if [ -n "$bad" ]; then
 fi
 # No fused multiply-add anywhere in code, and no fast-math or FMA code generation
 # flags in any manifest or cargo configuration.
-fma=$(grep -rnE '\.mul_add\(' --include='*.rs' core host wasm examples tests | grep -vE '^\S+:\s*(//|///)' || true)
+fma=$(grep -rnE '\.mul_add\(' --include='*.rs' --exclude-dir=target --exclude-dir=node_modules core host wasm examples tests | grep -vE '^\S+:\s*(//|///)' || true)
 flags=$(grep -rnE 'fast-math|fast_math|target-feature=\+fma|target-cpu=native' --include='Cargo.toml' --include='config.toml' --include='config' . 2>/dev/null | grep -v '/target/' || true)
 if [ -n "$fma$flags" ]; then
   echo "fused multiply-add or fast-math found:"
