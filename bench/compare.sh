@@ -103,6 +103,7 @@ run_sdpd() {
   local label="$1" exe="$2" prec="$3" log pid line t0 tick
   log="$out/sdpd-$label.log"
   tick="$(getconf CLK_TCK)"
+  : >"$log" # truncate first: the background redirection may come after the first poll
   t0="$(date +%s.%N)"
   "$exe" --steps "$SDPD_STEPS" --n "$N" >"$log" 2>&1 &
   pid=$!
