@@ -421,21 +421,20 @@ fn cmd_check(a: &CheckArgs) -> Result<()> {
     );
     let vflow = flow_speed(sim.params());
     println!(
-        "limits     sound {} (|v|max = {:.4e}, the flow speed), viscous {}, body-force {}, fene {} (longest bond {:.4e})",
+        "limits     sound {} (|v|max = {:.4e}: fastest initial particle {:.4e} + flow peak {:.4e}), viscous {}, body-force {}, fene {} (longest bond {:.4e})",
         fmt_limit(limits.sound),
+        setup::start_speed(&sim),
+        sim.max_speed(),
         vflow,
         fmt_limit(limits.viscous),
         fmt_limit(limits.body),
         fmt_limit(limits.fene),
         sim.max_bond_length()
     );
-    let cur = setup::current_limits(&sim);
     println!(
-        "binding    {bname} {} : dt is {:.3} of it (with the initial thermal |v|max = {:.4e}: sound {})",
+        "binding    {bname} {}: dt is {:.3} of it",
         fmt_limit(blim),
         dt / blim,
-        sim.max_speed(),
-        fmt_limit(cur.sound)
     );
     println!(
         "memory     {} ({} of core storage, Sizes::bytes)",
@@ -452,7 +451,8 @@ fn cmd_check(a: &CheckArgs) -> Result<()> {
         ));
     } else if dt > 0.8 * blim {
         warnings.push(format!(
-            "time.dt = {dt} is within 20% of the binding {bname} limit {}",
+            "time.dt = {} is within 20% of the binding {bname} limit {}",
+            crate::render::real(dt),
             fmt_limit(blim)
         ));
     }

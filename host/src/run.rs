@@ -5,6 +5,7 @@
 use crate::checkpoint;
 use crate::error::{Code, Failure, Result};
 use crate::progress::Progress;
+use crate::render::real;
 use crate::scenefile::Spec;
 use crate::setup::current_limits;
 use crate::trace::{End, Meta, Trace, probe_writable};
@@ -67,12 +68,14 @@ fn suggestion(sim: &Sim<'_>, e: &StepError) -> String {
     let (name, lim) = current_limits(sim).binding();
     let fix = if dt > lim {
         format!(
-            "time.dt = {dt} is above the binding {name} limit {lim:.3e} of the last good state: rerun with --set time.dt={:.3e} (or a smaller time.dt_fraction)",
+            "time.dt = {} is above the binding {name} limit {lim:.3e} of the last good state: rerun with --set time.dt={:.3e} (or a smaller time.dt_fraction)",
+            real(dt),
             0.5 * lim
         )
     } else {
         format!(
-            "the binding limit of the last good state is {name} {lim:.3e} (time.dt = {dt}): rerun with a smaller step, e.g. --set time.dt={:.3e}",
+            "the binding limit of the last good state is {name} {lim:.3e} (time.dt = {}): rerun with a smaller step, e.g. --set time.dt={:.3e}",
+            real(dt),
             0.5 * dt
         )
     };
@@ -138,15 +141,15 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
         }
         let s = sim.step_count();
         let obs = due(o.observe_every, s);
-        if let Some((t, flow)) = record(&mut trace, sim, due(o.frames_every, s), obs)? {
+        if let Some((t, _flow)) = record(&mut trace, sim, due(o.frames_every, s), obs)? {
             progress.temperature(t as f64);
-            // The limits as `check` computes them, at the measured flow speed and
-            // the current longest bond.
-            let (name, lim) = sim.params().limits(flow, sim.max_bond_length()).binding();
+            let (name, lim) = current_limits(sim).binding();
             if dt > lim && !warned {
                 warned = true;
                 progress.note(&format!(
-                    "warning: step {s}: time.dt = {dt} is above the binding {name} limit {lim:.3e} at the measured flow speed {flow:.3e}"
+                    "warning: step {s}: time.dt = {} is above the binding {name} limit {lim:.3e} of the current state (|v|max = {:.3e})",
+                    real(dt),
+                    sim.max_speed()
                 ));
             }
         }

@@ -125,20 +125,25 @@ pub fn build<'a>(spec: &Spec, src: &Source, store: &'a mut HeapStore) -> Result<
         .map_err(|e| setup_failure(&e, spec, src))
 }
 
-/// The largest flow speed the scene is driven to: the peak of the Newtonian
+/// The peak speed of the flow the scene is driven to: the Newtonian
 /// reverse-Poiseuille profile (core `observe::rpf_newtonian_vx` at `y = Ly/4`), zero
-/// otherwise. Thermal speeds are not included (see docs/cli.md).
+/// otherwise.
 pub fn flow_speed(p: &Params) -> Real {
     let ly = p.config().box_len[1];
     let v = sdpd::observe::rpf_newtonian_vx(p, 0.25 * ly);
     if v < 0.0 { -v } else { v }
 }
 
-/// The time-step limits at the start: `|v|max` the flow speed, the longest bond of
-/// the built state.
+/// The `|v|max` of the limits at the start: the fastest particle of the initial
+/// state (thermal speeds) plus the peak of the flow that will develop.
+pub fn start_speed(sim: &Sim<'_>) -> Real {
+    sim.max_speed() + flow_speed(sim.params())
+}
+
+/// The time-step limits at the start: `|v|max` from [`start_speed`], the longest
+/// bond of the built state.
 pub fn start_limits(sim: &Sim<'_>) -> Limits {
-    let p = sim.params();
-    p.limits(flow_speed(p), sim.max_bond_length())
+    sim.params().limits(start_speed(sim), sim.max_bond_length())
 }
 
 /// The time-step limits of the current state (its largest speed and longest bond).
@@ -161,8 +166,10 @@ pub fn resolve(spec: &mut Spec, src: &Source) -> Result<Sizes> {
             return Err(src.bad(
                 "time.dt_fraction",
                 format!(
-                    "time.dt_fraction = {f} of the binding {} limit {} gives dt = {dt}: allowed a finite dt > 0 (give time.dt instead)",
-                    binding.0, binding.1
+                    "time.dt_fraction = {f} of the binding {} limit {} gives dt = {}: allowed a finite dt > 0 (give time.dt instead)",
+                    binding.0,
+                    binding.1,
+                    crate::render::real(dt)
                 ),
             ));
         }
@@ -185,8 +192,9 @@ pub fn check_dt(spec: &Spec, src: &Source, limits: &Limits, force: bool) -> Resu
         return Err(src.bad(
             key,
             format!(
-                "{} = {dt} is above the binding {name} time-step limit {lim:.6e}: allowed time.dt <= {lim:.6e} (or run with --force)",
-                file_key("dt", spec)
+                "{} = {} is above the binding {name} time-step limit {lim:.6e}: allowed time.dt <= {lim:.6e} (or run with --force)",
+                file_key("dt", spec),
+                crate::render::real(dt)
             ),
         ));
     }

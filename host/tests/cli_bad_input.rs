@@ -115,7 +115,18 @@ fn zero_or_negative_time_step() {
             &["time.dt", "allowed > 0"],
         );
     }
-    let f = scene(d.path(), "n.toml", |t| t.replace("dt = 0.02", "dt = -0.02"));
+    let f = scene(d.path(), "n.toml", |t| {
+        t.lines()
+            .map(|l| {
+                if l.starts_with("dt = ") {
+                    "dt = -0.02"
+                } else {
+                    l
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+    });
     let text = std::fs::read_to_string(&f).unwrap();
     let line = text.lines().position(|l| l.starts_with("dt =")).unwrap() + 1;
     refused(
@@ -143,7 +154,16 @@ fn time_step_above_the_binding_limit_needs_force() {
             "--force",
         ],
     );
-    assert!(e.contains("2.492"), "{e}");
+    // The limit named is the core's sound limit at the initial fastest particle
+    // plus the flow peak, on the built golden scene.
+    let p = sdpd::preset::find("golden").unwrap();
+    let mut store = sdpd_cli::HeapStore::new(p.sizes().unwrap());
+    let sim = p.build(store.slices()).unwrap();
+    let (name, lim) = sdpd_cli::setup::start_limits(&sim).binding();
+    assert_eq!(name, "sound");
+    assert!(e.contains(&format!("limit {lim:.6e}")), "{e}");
+    let vmax = sim.max_speed() + sdpd_cli::setup::flow_speed(sim.params());
+    assert_eq!(lim, sim.params().limits(vmax, sim.max_bond_length()).sound);
     refused(
         d.path(),
         &["check", "golden", "--set", "time.dt=0.03"],

@@ -168,8 +168,9 @@ fn check_reports_binding_limit_and_warns_near_it() {
     assert_eq!(params.limits(0.0, 0.0).viscous, 0.025);
     let out = ok(d.path(), &["check", "golden", "--trial-steps", "1"]);
     assert!(out.contains("binding    sound"), "{out}");
+    let dt = sdpd_cli::render::real(p.config.dt);
     assert!(
-        out.contains("warning    time.dt = 0.02 is within 20%"),
+        out.contains(&format!("warning    time.dt = {dt} is within 20%")),
         "{out}"
     );
     let far = ok(
@@ -245,4 +246,46 @@ fn dt_fraction_resolves_from_the_binding_limit() {
         ],
     );
     assert_eq!(a, b);
+}
+
+/// The key table of docs/cli.md is generated from `sdpd_cli::keys` (regenerate with
+/// `SDPD_BLESS=1`).
+#[test]
+fn docs_list_every_key() {
+    let path = repo().join("docs/cli.md");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let (begin, end) = ("<!-- keys:begin -->\n", "<!-- keys:end -->");
+    let a = text.find(begin).expect("keys:begin marker") + begin.len();
+    let b = text.find(end).expect("keys:end marker");
+    let table = sdpd_cli::keys::markdown_table();
+    if std::env::var_os("SDPD_BLESS").is_some() {
+        let new = format!("{}{table}{}", &text[..a], &text[b..]);
+        std::fs::write(&path, new).unwrap();
+        return;
+    }
+    assert!(
+        text[a..b] == table,
+        "docs/cli.md key table is stale; regenerate with SDPD_BLESS=1"
+    );
+    // Every key a printed scene file has is in the table.
+    let shown = to_toml(&Spec::from_preset(sdpd::preset::find("golden").unwrap()));
+    let mut section = String::new();
+    for line in shown.lines() {
+        let line = line.split('#').next().unwrap().trim();
+        if line.starts_with('[') {
+            section = line.trim_matches(['[', ']']).to_string();
+        } else if let Some((k, _)) = line.split_once('=') {
+            let k = k.trim();
+            let path = if section.is_empty() {
+                k.to_string()
+            } else {
+                format!("{section}.{k}")
+            };
+            assert!(
+                sdpd_cli::keys::find(&path).is_some(),
+                "{path} is not documented"
+            );
+            assert!(table.contains(&format!("| `{path}` |")), "{path}");
+        }
+    }
 }
