@@ -30,7 +30,8 @@ cores="$(getconf _NPROCESSORS_ONLN)"
 
 echo "== installing LAMMPS (bench/lammps/install.sh)"
 lmp="$(bash bench/lammps/install.sh | tail -n 1)"
-export LD_LIBRARY_PATH="$(cd "$venv/lib" && pwd)${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+venv_lib="$(cd "$venv/lib" && pwd)"
+export LD_LIBRARY_PATH="$venv_lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 export OMP_NUM_THREADS=1
 lammps_version="$("$lmp" -h | sed -n 's/^Large-scale Atomic\/Molecular Massively Parallel Simulator - //p' | head -n 1)"
 
@@ -176,6 +177,6 @@ row cont-2 "LAMMPS, 2 MPI ranks (continuity)"
 echo
 echo "commands:"
 echo "  sdpd:   cargo build --release -p sdpd-examples --example bench [--features f32,sdpd-cli/f32]; bench --steps $SDPD_STEPS --n $N (row \"$ROW\")"
-echo "  LAMMPS: OMP_NUM_THREADS=1 LD_LIBRARY_PATH=bench/.venv/lib lmp -in bench/lammps/fluid44.lmp -var n $N -var skin $SKIN -var warmup $LMP_WARMUP -var steps $LMP_STEPS -var density cont|sum"
+echo "  LAMMPS: OMP_NUM_THREADS=1 LD_LIBRARY_PATH=bench/.venv/lib ${lmp#"$PWD"/} -in bench/lammps/fluid44.lmp -var n $N -var skin $SKIN -var warmup $LMP_WARMUP -var steps $LMP_STEPS -var density cont|sum"
 echo "          (2 ranks: bench/.venv/bin/mpirun -np 2 lmp ...)"
 echo "logs and raw results: $out/"
