@@ -12,6 +12,7 @@ pub mod render;
 pub mod run;
 pub mod scenefile;
 pub mod setup;
+pub mod source;
 pub mod trace;
 
 use sdpd::{Real, Sizes, Slices, Vec3, fene::Bond, storage::Chain};

@@ -34,7 +34,7 @@ impl Progress {
                 ProgressDrawTarget::stderr_with_hz(4),
             );
             let style = ProgressStyle::with_template(
-                "{elapsed_precise} [{wide_bar}] {pos}/{len} steps  {per_sec}  ETA {eta}  {msg}",
+                "{elapsed_precise} [{wide_bar}] {pos}/{len} steps  {msg}  ETA {eta}",
             )
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> ");
@@ -57,17 +57,27 @@ impl Progress {
     /// Record the latest mean temperature.
     pub fn temperature(&mut self, t: f64) {
         self.temperature = Some(t);
-        if let Mode::Bar(b) = &self.mode {
-            b.set_message(format!("T = {t:.4}"));
-        }
+    }
+
+    fn bar_message(&self, step: u64) -> String {
+        let t = self
+            .temperature
+            .map_or(String::new(), |t| format!(", T = {t:.4}"));
+        format!("{:.1} steps/s{t}", self.rate(step))
     }
 
     /// The run reached `step`.
     pub fn update(&mut self, step: u64) {
         let done = step.saturating_sub(self.first);
+        if let Mode::Bar(b) = &self.mode {
+            b.set_position(done);
+            if done.is_multiple_of(32) {
+                b.set_message(self.bar_message(step));
+            }
+            return;
+        }
         match &mut self.mode {
-            Mode::Quiet => {}
-            Mode::Bar(b) => b.set_position(done),
+            Mode::Quiet | Mode::Bar(_) => {}
             Mode::Plain { last } => {
                 if last.elapsed() >= PLAIN_EVERY {
                     *last = Instant::now();

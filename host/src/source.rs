@@ -1,0 +1,177 @@
+//! Where a scene came from, for error messages: `file:line:column` of a key, the
+//! key path at the offset of a TOML error, and core parameter errors mapped onto
+//! scene-file keys.
+
+use crate::error::Failure;
+use crate::keys;
+use crate::scenefile::Spec;
+use sdpd::ParamError;
+use toml::de::{DeTable, DeValue};
+
+/// Where a scene came from, for error messages.
+#[derive(Clone, Debug)]
+pub struct Source {
+    /// File name or `preset NAME`.
+    pub origin: String,
+    /// The TOML text.
+    pub text: String,
+    /// Keys overridden on the command line (`--set`, `--seed`, `--steps`).
+    pub overridden: Vec<String>,
+}
+
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+fn walk<'a, 'i>(t: &'a DeTable<'i>, path: &str) -> Option<&'a toml::Spanned<DeValue<'i>>> {
+    let mut parts = path.split('.');
+    let first = parts.next()?;
+    let mut cur = t.get(first)?;
+    for p in parts {
+        cur = cur.get_ref().as_table()?.get(p)?;
+    }
+    Some(cur)
+}
+
+/// The innermost dotted key whose value span contains `offset`.
+fn path_at(t: &DeTable<'_>, offset: usize, prefix: &str) -> Option<String> {
+    for (k, v) in t.iter() {
+        let path = if prefix.is_empty() {
+            k.get_ref().to_string()
+        } else {
+            format!("{prefix}.{}", k.get_ref())
+        };
+        let span = v.span();
+        let kspan = k.span();
+        if let Some(sub) = v.get_ref().as_table()
+            && let Some(p) = path_at(sub, offset, &path)
+        {
+            return Some(p);
+        }
+        if span.contains(&offset) || kspan.contains(&offset) {
+            return Some(path);
+        }
+    }
+    None
+}
+
+impl Source {
+    /// `origin:line:column` of the value at `path` (`box.n[2]` points at the element),
+    /// or `origin (from the command line)` for an overridden key.
+    pub fn locate(&self, path: &str) -> String {
+        let base = path.split('[').next().unwrap_or(path);
+        if self
+            .overridden
+            .iter()
+            .any(|o| o == base || base.starts_with(&format!("{o}.")))
+        {
+            return format!("{} (--set {base})", self.origin);
+        }
+        let Ok(doc) = DeTable::parse(&self.text) else {
+            return self.origin.clone();
+        };
+        let Some(v) = walk(doc.get_ref(), base) else {
+            return self.origin.clone();
+        };
+        let mut span = v.span();
+        if let Some(i) = path
+            .split('[')
+            .nth(1)
+            .and_then(|s| s.trim_end_matches(']').parse::<usize>().ok())
+            && let Some(e) = v.get_ref().as_array().and_then(|a| a.get(i))
+        {
+            span = e.span();
+        }
+        let (l, c) = line_col(&self.text, span.start);
+        format!("{}:{l}:{c}", self.origin)
+    }
+
+    /// A bad-input failure about `path`: `origin:line:col: path = value ...`.
+    pub fn bad(&self, path: &str, msg: impl std::fmt::Display) -> Failure {
+        Failure::input(format!("{}: {msg}", self.locate(path)))
+    }
+
+    pub(crate) fn serde_error(&self, e: &toml::de::Error) -> Failure {
+        let msg = e.message().trim().to_string();
+        let Some(span) = e.span() else {
+            return Failure::input(format!("{}: {msg}", self.origin));
+        };
+        let (l, c) = line_col(&self.text, span.start);
+        let path = DeTable::parse(&self.text)
+            .ok()
+            .and_then(|d| path_at(d.get_ref(), span.start, ""));
+        match path {
+            Some(p) => {
+                let allowed = keys::allowed(&p);
+                let sep = if allowed.is_empty() { "" } else { "; " };
+                Failure::input(format!("{}:{l}:{c}: {p}: {msg}{sep}{allowed}", self.origin))
+            }
+            None => Failure::input(format!("{}:{l}:{c}: {msg}", self.origin)),
+        }
+    }
+}
+
+/// The scene-file key a core parameter name refers to.
+pub fn file_key(core_field: &str, spec: &Spec) -> String {
+    match core_field {
+        "dim" => "dim".into(),
+        "dx" => "box.dx".into(),
+        "support" => "kernel.support".into(),
+        "box.x" => "box.n[0]".into(),
+        "box.y" => "box.n[1]".into(),
+        "box.z" => "box.n[2]".into(),
+        "eos.p0" if spec.eos_c.is_some() => "eos.c".into(),
+        "eta" => "fluid.eta".into(),
+        "kt" => "fluid.kt".into(),
+        "fene.k" => "chains.k".into(),
+        "fene.r0" => "chains.r0".into(),
+        "kinds" => "particles.kinds".into(),
+        "dt" => "time.dt".into(),
+        "lambda" => "time.lambda".into(),
+        "body.gx" => "body.g[0]".into(),
+        "body.gy" => "body.g[1]".into(),
+        "body.gz" => "body.g[2]".into(),
+        f if f.starts_with("mass[") => format!("particles.masses{}", &f[4..]),
+        f => f.into(),
+    }
+}
+
+/// Map a core parameter error onto the scene file's keys.
+pub fn param_failure(e: &ParamError, spec: &Spec, src: &Source) -> Failure {
+    match *e {
+        ParamError::OutOfRange {
+            field,
+            value,
+            allowed,
+        } => {
+            let key = file_key(field, spec);
+            let shown = if key == "eos.c" {
+                format!("eos.c = {} (eos.p0 = {value})", spec.eos_c.unwrap_or(0.0))
+            } else {
+                format!("{key} = {value}")
+            };
+            src.bad(&key, format!("{shown} is out of range: allowed {allowed}"))
+        }
+        ParamError::BoxTooSmall {
+            axis,
+            length,
+            support,
+        } => {
+            let a = axis as usize % 3;
+            let need = (3.0 * support / spec.config.dx as f64).ceil();
+            let min_len = crate::render::short(3.0 * support);
+            src.bad(
+                &format!("box.n[{a}]"),
+                format!(
+                    "box.n[{a}] = {} (length {length}) is smaller than the kernel needs: \
+                     allowed box.n[{a}] * box.dx >= 3 * kernel.support = {min_len}, i.e. box.n[{a}] >= {need}",
+                    spec.lattice.n[a],
+                ),
+            )
+        }
+    }
+}
