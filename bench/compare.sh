@@ -161,8 +161,10 @@ row() { # $1 label prefix, $2 description
   l="$(best "$1")"
   [ -n "$l" ] || return 0
   echo "$l" | awk -F'\t' -v d="$2" -v ref="$ref" -v refc="$ref_cpu" '{
-    c = $7 / ($9 / 100)
-    printf "%-34s %-4s %5d %16.0f %7.2f %6s %11.0f %7.2f %7d %9d\n", d, $3, $4, $7, $7 / ref, $9, c, c / refc, $8, $10
+    # no cpu share or RSS when the process was gone before it could be read (tiny N)
+    if ($9 == "") { cpu = "-"; c = "-"; cr = "-" } else { cpu = $9; c = sprintf("%.0f", $7 / ($9 / 100)); cr = sprintf("%.2f", c / refc) }
+    rss = ($10 > 0) ? sprintf("%d", $10) : "-"
+    printf "%-34s %-4s %5d %16.0f %7.2f %6s %11s %7s %7d %9s\n", d, $3, $4, $7, $7 / ref, cpu, c, cr, $8, rss
   }'
 }
 row f64- "sdpd (summation density)"
