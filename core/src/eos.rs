@@ -49,6 +49,31 @@ impl Eos {
     }
 }
 
+impl Eos {
+    /// Internal energy per unit mass, `u(rho) = int p / rho^2 drho` (up to a
+    /// constant): `p0 (rho/rho0)^(gamma-1) / ((gamma-1) rho0) - b/rho`, and
+    /// `(p0/rho0) ln(rho) - b/rho` for `gamma = 1`. `m u(m d)` summed over particles
+    /// plus the kinetic energy is conserved by the inviscid, noiseless dynamics.
+    ///
+    /// ```
+    /// use sdpd::eos::Eos;
+    /// let e = Eos { p0: 2.0, rho0: 1.0, gamma: 7.0, b: -2.0 };
+    /// // du/drho = p / rho^2
+    /// let (r, h) = (1.1, 1e-5);
+    /// let du = (e.internal_energy(r + h) - e.internal_energy(r - h)) / (2.0 * h);
+    /// assert!((du - e.pressure(r) / (r * r)).abs() < 1e-6);
+    /// ```
+    pub fn internal_energy(&self, rho: Real) -> Real {
+        let base = if self.gamma == 1.0 {
+            self.p0 / self.rho0 * math::ln(rho)
+        } else {
+            self.p0 * ratio_pow(rho / self.rho0, self.gamma - 1.0)
+                / ((self.gamma - 1.0) * self.rho0)
+        };
+        base - self.b / rho
+    }
+}
+
 /// `x^gamma`: explicit products for integer `gamma` in `1..=16`, `math::pow` otherwise.
 #[inline(always)]
 fn ratio_pow(x: Real, gamma: Real) -> Real {

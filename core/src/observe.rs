@@ -63,6 +63,21 @@ pub fn kinetic(sim: &Sim<'_>) -> Kinetic {
     }
 }
 
+/// Kinetic energy and total energy `K + sum_i m_i u(m_i d_i)` with the equation of
+/// state's internal energy ([`crate::eos::Eos::internal_energy`]): the total is
+/// conserved at `kT = 0`, `eta = 0` up to the integrator's error.
+pub fn energy(sim: &Sim<'_>) -> (Real, Real) {
+    let eos = sim.params().config().eos;
+    let mut k = 0.0;
+    let mut u = 0.0;
+    for (i, (v, &d)) in sim.velocities().iter().zip(sim.densities()).enumerate() {
+        let m = sim.mass(i);
+        k += 0.5 * m * v.norm_squared();
+        u += m * eos.internal_energy(m * d);
+    }
+    (k, k + u)
+}
+
 /// Minimum, mean and maximum of the number density.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Spread {

@@ -382,25 +382,10 @@ fn thermal(row: &Row, long: bool) -> (f64, f64, f64) {
     (t / kt - 1.0, se, rel * n_eff * m * c * c / kt)
 }
 
-/// `K + sum m u(m d)`, `u(rho) = p0 rho^(gamma-1) / ((gamma-1) rho0^gamma) - b/rho`.
+/// `(K, K + sum m u(m d))` from the core (`sdpd::observe::energy`).
 fn energy(sim: &Sim<'_>) -> (f64, f64) {
-    let c = sim.params().config();
-    let (p0, rho0, gamma, b) = (
-        c.eos.p0 as f64,
-        c.eos.rho0 as f64,
-        c.eos.gamma as f64,
-        c.eos.b as f64,
-    );
-    let mut k = 0.0;
-    let mut u = 0.0;
-    for (i, (v, &d)) in sim.velocities().iter().zip(sim.densities()).enumerate() {
-        let m = sim.mass(i) as f64;
-        let vv = v.map(|x| x as f64);
-        k += 0.5 * m * vv.norm_squared();
-        let rho = m * d as f64;
-        u += m * (p0 * (rho / rho0).powf(gamma - 1.0) / ((gamma - 1.0) * rho0) - b / rho);
-    }
-    (k, k + u)
+    let (k, e) = sdpd::observe::energy(sim);
+    (k as f64, e as f64)
 }
 
 /// Energy drift of an inviscid, noiseless fluid: `(E(t) - E(0)) / K(0)`.

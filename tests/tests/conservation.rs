@@ -174,3 +174,35 @@ fn zero_temperature_draws_no_noise() {
     // With noise it does (so the comparison above can fail).
     assert_ne!(run(1, 1.0), run(2, 1.0));
 }
+
+/// Total energy (kinetic + the equation of state's internal energy) of an
+/// inviscid, noiseless fluid is conserved up to the integrator's second-order
+/// error: halving dt divides the drift by about 4.
+#[test]
+fn energy_is_conserved_to_second_order_without_friction_and_noise() {
+    let drift = |dt: Real| {
+        // Thermal velocities at kT = 1, then no friction and no noise.
+        let mut cfg = Config::reduced(10);
+        cfg.dt = dt;
+        let mut sim = lattice_sim(cfg, &solvent([10, 10, 10], 0.1));
+        cfg.kt = 0.0;
+        cfg.eta = 0.0;
+        sim.set_params(sdpd::Params::new(&cfg).unwrap()).unwrap();
+        let (k0, e0) = observe::energy(&sim);
+        sim.run((2.0 / dt) as u64).expect("stable");
+        let (_, e1) = observe::energy(&sim);
+        ((e1 - e0) / k0).abs()
+    };
+    let (a, b) = (drift(0.01), drift(0.005));
+    println!("relative energy drift over 2 time units: dt 0.01: {a:.3e}, dt 0.005: {b:.3e}");
+    if !SINGLE {
+        assert!(a < 1e-4, "drift {a}");
+        assert!(
+            a / b > 3.0 && a / b < 5.5,
+            "drift ratio {} for halved dt, expected ~4",
+            a / b
+        );
+    } else {
+        assert!(a < 1e-2, "drift {a}");
+    }
+}
