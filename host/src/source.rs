@@ -149,6 +149,8 @@ pub fn param_failure(e: &ParamError, spec: &Spec, src: &Source) -> Failure {
             allowed,
         } => {
             let key = file_key(field, spec);
+            // The core reports the value as f64; show it at the working precision.
+            let value = crate::render::real(value as sdpd::Real);
             let shown = if key == "eos.c" {
                 format!("eos.c = {} (eos.p0 = {value})", spec.eos_c.unwrap_or(0.0))
             } else {

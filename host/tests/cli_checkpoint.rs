@@ -163,10 +163,17 @@ fn corrupt_or_foreign_checkpoints_are_refused() {
     format[8..12].copy_from_slice(&(FORMAT + 1).to_le_bytes());
     rewrite(&mut format);
     cases.push(("format", format, "format version 2: allowed 1"));
+    // The other precision's reals (an f32 build's checkpoint in an f64 build).
+    let other = if size_of::<sdpd::Real>() == 8 { 4 } else { 8 };
     let mut real = good.clone();
-    real[12] = 4;
+    real[12] = other;
     rewrite(&mut real);
-    cases.push(("precision", real, "4-byte reals"));
+    let msg = if other == 4 {
+        "4-byte reals"
+    } else {
+        "8-byte reals"
+    };
+    cases.push(("precision", real, msg));
     // Another sdpd version: the version string is right after the header.
     let mut version = good.clone();
     let at = 64 + 4;

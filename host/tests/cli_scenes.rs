@@ -20,7 +20,9 @@ fn scenes_lists_every_preset_once() {
 }
 
 /// `examples/scenes/NAME.toml` is exactly `sdpd scenes show NAME`. Regenerate with
-/// `SDPD_BLESS=1 cargo test -p sdpd-cli --release --test cli_scenes`.
+/// `SDPD_BLESS=1 cargo test -p sdpd-cli --release --test cli_scenes`. The files are
+/// written by the f64 build (an f32 build prints its own, shorter-precision numbers).
+#[cfg(not(feature = "f32"))]
 #[test]
 fn example_scene_files_equal_scenes_show() {
     let d = scratch();

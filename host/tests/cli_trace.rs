@@ -125,9 +125,8 @@ fn trace_holds_the_checkpointed_state_and_its_observables() {
     // Log time is simulation time in ns-scaled ticks; steps 0, 10, 20, 30.
     let frames = &m["/particles"];
     assert_eq!(frames.len(), 4);
-    let dt = spec.config.dt as f64;
     for (k, (lt, v)) in frames.iter().enumerate() {
-        let t = (k as f64 * 10.0 * dt * 1e9).round() as u64;
+        let t = ((((k * 10) as sdpd::Real) * spec.config.dt) as f64 * 1e9).round() as u64;
         assert_eq!(*lt, t);
         assert_eq!(v["timestamp"]["sec"].as_u64().unwrap(), t / 1_000_000_000);
         assert_eq!(v["timestamp"]["nsec"].as_u64().unwrap(), t % 1_000_000_000);
