@@ -111,21 +111,18 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
     let mut warned = false;
     let mut checkpoints = 0u64;
 
-    let record = |trace: &mut Trace,
-                  sim: &Sim<'_>,
-                  frame: bool,
-                  obs: bool|
-     -> Result<Option<(Real, Real)>> {
-        if frame {
-            trace.frame(sim)?;
-        }
-        if obs {
-            return Ok(Some(trace.observe(sim)?));
-        }
-        Ok(None)
-    };
+    let record =
+        |trace: &mut Trace, sim: &Sim<'_>, frame: bool, obs: bool| -> Result<Option<Real>> {
+            if frame {
+                trace.frame(sim)?;
+            }
+            if obs {
+                return Ok(Some(trace.observe(sim)?));
+            }
+            Ok(None)
+        };
 
-    if let Some((t, _)) = record(&mut trace, sim, o.frames_every > 0, o.observe_every > 0)? {
+    if let Some(t) = record(&mut trace, sim, o.frames_every > 0, o.observe_every > 0)? {
         progress.temperature(t as f64);
     }
     let mut failure: Option<StepError> = None;
@@ -141,7 +138,7 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
         }
         let s = sim.step_count();
         let obs = due(o.observe_every, s);
-        if let Some((t, _flow)) = record(&mut trace, sim, due(o.frames_every, s), obs)? {
+        if let Some(t) = record(&mut trace, sim, due(o.frames_every, s), obs)? {
             progress.temperature(t as f64);
             let (name, lim) = current_limits(sim).binding();
             if dt > lim && !warned {
@@ -162,8 +159,7 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
     }
     progress.finish();
     // The last state (the last good one after a failure) always ends the trace.
-    let t = record(&mut trace, sim, o.frames_every > 0, o.observe_every > 0)?;
-    let _ = t;
+    record(&mut trace, sim, o.frames_every > 0, o.observe_every > 0)?;
     checkpoint::save(&out.checkpoint, job.scene_toml, job.scene_hash, sim)?;
     checkpoints += 1;
     let hash = sim.state_hash();

@@ -90,7 +90,7 @@ pub struct Trace {
     pub counts: [u64; 4],
     last_frame: Option<u64>,
     last_obs: Option<u64>,
-    last_summary: (Real, Real),
+    last_temperature: Real,
 }
 
 fn time_json(ticks: u64) -> Value {
@@ -199,7 +199,7 @@ impl Trace {
             counts: [0; 4],
             last_frame: None,
             last_obs: None,
-            last_summary: (0.0, 0.0),
+            last_temperature: 0.0,
         })
     }
 
@@ -302,12 +302,11 @@ impl Trace {
     }
 
     /// Write `/observables` and `/profiles` for the current state (once per step);
-    /// returns the mean kinetic temperature and the largest slab-mean `|v_x|` (the
-    /// flow speed without the thermal noise).
-    pub fn observe(&mut self, sim: &Sim<'_>) -> Result<(Real, Real)> {
+    /// returns the mean kinetic temperature.
+    pub fn observe(&mut self, sim: &Sim<'_>) -> Result<Real> {
         let step = sim.step_count();
         if self.last_obs == Some(step) {
-            return Ok(self.last_summary);
+            return Ok(self.last_temperature);
         }
         let o = Observables::of(sim);
         let t = o.mean_temperature as Real;
@@ -329,15 +328,8 @@ impl Trace {
         };
         let bytes = serde_json::to_vec(&p).expect("json");
         self.put(3, lt, &bytes)?;
-        let mut flow: Real = 0.0;
-        for s in &self.slabs {
-            let v = if s.vx < 0.0 { -s.vx } else { s.vx };
-            if v > flow {
-                flow = v;
-            }
-        }
-        self.last_summary = (t, flow);
-        Ok(self.last_summary)
+        self.last_temperature = t;
+        Ok(t)
     }
 
     /// Finish the current chunk and flush it to the file.
