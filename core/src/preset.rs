@@ -185,8 +185,9 @@ pub const PRESETS: [Scene; 11] = [
         config: {
             let mut c = reduced(3, [44, 44, 44], BodyForce::None, 2.7);
             // The reference set's 0.025 exceeds the sound limit once thermal speeds
-            // count (0.25 dx / (c + |v|max) ~ 0.018); 0.018 sits just below it.
-            c.dt = 0.018;
+            // count: the fastest of 85,184 Maxwell speeds is ~5.4 sqrt(kT/m), so
+            // 0.25 dx / (c + |v|max) ~ 0.016; 0.015 as the other reduced presets.
+            c.dt = 0.015;
             c
         },
         lattice: lattice([44, 44, 44], 1.0, 1, 20, Placement::Spread),
