@@ -1,32 +1,39 @@
 //! The stability map of the time step (docs/stability.md, docs/stability.csv).
 //!
-//! For each noise variant and kernel, the time step is scanned as a multiple of one
-//! limit of the model reference (section 6) on a small scene where that limit binds:
+//! For each noise variant and kernel, the time step is scanned as a multiple (0.25
+//! to 8) of one limit of the model reference (section 6) on a small scene where that
+//! limit binds:
 //!
 //! | row | scene | binding at the start |
 //! |---|---|---|
-//! | sound | fluid, `eta = 1`, `c = 10` | sound `0.25 dx/c` (viscous is 5x looser) |
-//! | viscous | fluid, `eta = 50` | viscous `0.125 dx^2 rho/eta` (sound is 10x looser) |
-//! | body | reverse-Poiseuille `g = 4 c^2/dx`, `eta = 1` | body `0.25 sqrt(dx/g)` at rest (half the sound limit) |
-//! | fene | melt of 8-bead chains, `k = 1000` (40x the reduced set), `R0 = 2` | FENE `0.1 * 2 pi/sqrt(2 k_eff/m)` at the longest bond |
+//! | sound | fluid, `eta = 1`, `c = 10` | sound `0.25 dx/(c + |v|max)` (viscous is 6x looser) |
+//! | viscous | fluid, `eta = 50` | viscous `0.125 dx^2 rho/eta` (sound is 8x looser) |
+//! | body | reverse-Poiseuille `g = 4 c^2/dx`, `eta = 1` | sound with the flow speed; body is `0.25 sqrt(dx/g)` |
+//! | fene | melt of 8-bead (2D) or 9-bead (3D) chains, `k = 1000`, `R0 = 2` | FENE `0.1 * 2 pi/sqrt(2 k_eff/m)` at the longest bond |
 //!
 //! The limits are the ones `sdpd check` prints (`sdpd_cli::setup::start_limits`: the
-//! initial `|v|max` and flow speed, the longest bond of the built state). Every run
-//! covers the same simulated time, `--steps` steps at 1 x and `steps / multiple` at
-//! other multiples. Every run is
-//! `kT = 1`, reduced units (`dx = m = rho0 = 1`), Lucy `h = 2.7`, Wendland C2 `h = 2.7`,
-//! quintic support `3 h_s = 3`. A run is *bounded* when no step fails, the kinetic
-//! temperature (of the velocity relative to the local flow) averaged over the second
-//! half is within a factor 2 of `kT`, and every number density sampled over that half stays within
-//! `[0.5, 2]` of the lattice density.
+//! fastest initial particle plus the flow speed for `|v|max`, the longest bond of the
+//! built state). Every run is `kT = 1`, reduced units (`dx = m = rho0 = 1`), Lucy
+//! `h = 2.7`, Wendland C2 `h = 2.7`, quintic support `3 h_s = 3`; 2D on a 16 x 16
+//! lattice with every kernel, 3D on 9^3 with Lucy. Every run covers the same
+//! simulated time, `--steps` (2D) or `--steps-3d` steps at 1 x and `steps / multiple`
+//! at the others, twice that for the melt. In 2D the `paper` noise draws exactly what
+//! `full` draws, so it runs once for both.
+//!
+//! A run is *bounded* when no step fails, the kinetic temperature (of the velocity
+//! relative to the local flow) averaged over the second half is within a factor 2 of
+//! `kT`, and every number density sampled over that half stays within `[0.5, 2]` of
+//! the lattice density. Cells show `T/T_set` of a bounded run, or what went wrong.
 //!
 //! ```text
 //! cargo run --release -p sdpd-examples --example stability -- [--steps N] [--steps-3d N]
 //!     [--threads T] [--write] [--smoke]
 //! ```
 //!
-//! `--write` replaces the generated part of docs/stability.md and rewrites
-//! docs/stability.csv; without it the markdown is printed only.
+//! `--write` replaces the generated part of docs/stability.md (between the
+//! `map:begin` and `map:end` markers) and rewrites docs/stability.csv; without it the
+//! markdown is printed only. `--smoke` runs a few steps per case (a check that the
+//! generator works, not a map).
 
 use sdpd::kernel::KernelKind;
 use sdpd::noise::NoiseVariant;
@@ -68,7 +75,7 @@ impl Limit {
             Limit::Sound => "fluid, eta = 1, c = 10",
             Limit::Viscous => "fluid, eta = 50, c = 10",
             Limit::Body => "reverse-Poiseuille g = 4 c^2/dx = 400, eta = 1",
-            Limit::Fene => "melt of 8-bead chains, k = 1000, R0 = 2, eta = 1",
+            Limit::Fene => "melt of 8-bead (2D) or 9-bead (3D) chains, k = 1000, R0 = 2, eta = 1",
         }
     }
 }
@@ -145,6 +152,8 @@ struct Result1 {
     /// The binding limit at the start and dt as a multiple of it.
     binding: (&'static str, Real),
     outcome: Outcome,
+    /// Run time of the case.
+    secs: f64,
 }
 
 fn support(kernel: KernelKind) -> Real {
@@ -216,6 +225,7 @@ fn peculiar_temperature(sim: &Sim<'_>, flow: bool) -> f64 {
 }
 
 fn run(case: &Case) -> Result1 {
+    let t0 = Instant::now();
     let (mut cfg, lattice) = scene(case);
     let params = Params::new(&cfg).expect("valid scene");
     let mut store = HeapStore::new(lattice.sizes(params.cells()));
@@ -234,6 +244,7 @@ fn run(case: &Case) -> Result1 {
     let (mut lo, mut hi) = (f64::INFINITY, 0.0);
     let (mut tsum, mut tn) = (0.0, 0u32);
     let mut outcome = None;
+    let every = (case.steps / 200).max(1);
     for s in 1..=case.steps {
         if let Err(e) = sim.step() {
             outcome = Some(Outcome::Failed(e));
@@ -241,7 +252,7 @@ fn run(case: &Case) -> Result1 {
         }
         // Sampled over the second half: the start-up transient (chains contracting,
         // the jitter relaxing) is not an instability.
-        if s % 10 == 0 && 2 * s > case.steps {
+        if s % every == 0 && 2 * s > case.steps {
             let d = observe::density(&sim);
             lo = fmin(lo, d.min as f64 / n0);
             hi = fmax(hi, d.max as f64 / n0);
@@ -264,6 +275,7 @@ fn run(case: &Case) -> Result1 {
         dt: cfg.dt,
         binding: (bname, cfg.dt / blim),
         outcome,
+        secs: t0.elapsed().as_secs_f64(),
     }
 }
 
@@ -297,7 +309,7 @@ fn date(unix: u64) -> String {
 
 fn main() {
     let mut steps = 2000u64;
-    let mut steps3 = 1000u64;
+    let mut steps3 = 600u64;
     let mut threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut write = false;
     let mut smoke = false;
@@ -333,6 +345,11 @@ fn main() {
     for (dim, n) in [(2u8, steps), (3, steps3)] {
         for limit in Limit::ALL {
             for noise in NoiseVariant::ALL {
+                // In 2D the paper's traceless noise draws what the full one does (the
+                // equipartition tests check the identical state hash): run it once.
+                if dim == 2 && noise == NoiseVariant::Full {
+                    continue;
+                }
                 let kernels: &[KernelKind] = if dim == 2 {
                     &KernelKind::ALL
                 } else {
@@ -346,8 +363,11 @@ fn main() {
                             noise,
                             kernel,
                             multiple,
-                            // The same simulated time at every multiple.
-                            steps: (n as f64 / multiple).round() as u64,
+                            // The same simulated time at every multiple; twice as
+                            // long for the melt, whose collapse heats it at first.
+                            steps: (n as f64 * if limit == Limit::Fene { 2.0 } else { 1.0 }
+                                / multiple)
+                                .round() as u64,
                         });
                     }
                 }
@@ -374,6 +394,16 @@ fn main() {
     let unix = SystemTime::now()
         .duration_since(UNIX_EPOCH)
         .map_or(0, |d| d.as_secs());
+    for dim in [2u8, 3] {
+        for limit in Limit::ALL {
+            let t: f64 = results
+                .iter()
+                .filter(|r| r.case.dim == dim && r.case.limit == limit)
+                .map(|r| r.secs)
+                .sum();
+            eprintln!("{dim}D {:<10} {t:6.1} s (one thread)", limit.name());
+        }
+    }
     let md = markdown(&results, &args, secs, threads, steps, steps3, unix);
     let csv = csv(&results);
     print!("{md}");
@@ -450,28 +480,31 @@ fn markdown(
     );
     let _ = writeln!(
         s,
-        "### Edge per limit\n\nLargest scanned multiple of the limit up to which every run is bounded, \
-         then the first multiple that is not and why.\n"
+        "### Edge per limit\n\nLargest scanned multiple of the limit up to which every run is bounded \
+         (then the first multiple that is not, and why).\n"
     );
-    let _ = writeln!(
-        s,
-        "| D | limit | noise | kernel | bounded up to | first failure |"
-    );
+    let _ = writeln!(s, "| D | limit | noise | lucy | quintic | wendland-c2 |");
     let _ = writeln!(s, "|---|---|---|---|---|---|");
-    for (dim, limit, noise, kernel) in combos(results) {
-        let g = group(results, dim, limit, noise, kernel);
-        let (ok, fail) = edge(&g);
-        let f = match fail {
-            Some((m, o)) => format!("{m} x: {}", o.cell()),
-            None => "none up to 3 x".into(),
-        };
-        let _ = writeln!(
-            s,
-            "| {dim} | {} | {} | {} | {ok} x | {f} |",
-            limit.name(),
-            noise.name(),
-            kernel.name()
-        );
+    let mut seen: Vec<(u8, Limit, NoiseVariant)> = Vec::new();
+    for (dim, limit, noise, _) in combos(results) {
+        if seen.contains(&(dim, limit, noise)) {
+            continue;
+        }
+        seen.push((dim, limit, noise));
+        let mut line = format!("| {dim} | {} | {} |", limit.name(), noise_label(dim, noise));
+        for kernel in KernelKind::ALL {
+            let g = group(results, dim, limit, noise, kernel);
+            if g.is_empty() {
+                line.push_str(" |");
+                continue;
+            }
+            let cell = match edge(&g) {
+                (ok, Some((m, o))) => format!("{ok} x ({m} x: {})", o.cell()),
+                (ok, None) => format!("{ok} x (all)"),
+            };
+            let _ = write!(line, " {cell} |");
+        }
+        let _ = writeln!(s, "{line}");
     }
     for dim in [2u8, 3] {
         for limit in Limit::ALL {
@@ -502,7 +535,7 @@ fn markdown(
             }
             let _ = writeln!(s, "{head}\n{rule}");
             for (_, _, noise, kernel) in rows {
-                let mut line = format!("| {} | {} |", noise.name(), kernel.name());
+                let mut line = format!("| {} | {} |", noise_label(dim, noise), kernel.name());
                 for r in group(results, dim, limit, noise, kernel) {
                     let _ = write!(line, " {} |", r.outcome.cell());
                 }
@@ -529,13 +562,30 @@ fn csv(results: &[Result1]) -> String {
             }
             None => (String::new(), String::new(), String::new()),
         };
-        let _ = writeln!(
-            s,
-            "{dim},{},{},{},{ok},{m},{kind},{step}",
-            limit.name(),
-            noise.name(),
-            kernel.name()
-        );
+        // The 2D paper rows stand for the full noise too.
+        let names: &[NoiseVariant] = if dim == 2 && noise == NoiseVariant::Paper {
+            &[NoiseVariant::Paper, NoiseVariant::Full]
+        } else {
+            core::slice::from_ref(&noise)
+        };
+        for n in names {
+            let _ = writeln!(
+                s,
+                "{dim},{},{},{},{ok},{m},{kind},{step}",
+                limit.name(),
+                n.name(),
+                kernel.name()
+            );
+        }
     }
     s
+}
+
+/// Row label of a noise variant (the 2D paper runs stand for the full variant too).
+fn noise_label(dim: u8, noise: NoiseVariant) -> String {
+    if dim == 2 && noise == NoiseVariant::Paper {
+        "paper = full".into()
+    } else {
+        noise.name().into()
+    }
 }

@@ -10,9 +10,10 @@
 //!   of the model (with the self term of the summation density) within 20%.
 //! - b = 0, -p0, -2 p0: the tensile instability at b < -p0 clumps the fluid until
 //!   the pressure is zero, d = 2^(1/7); b = 0 and -p0 keep the lattice.
-//! - Mach 0.3 reverse-Poiseuille flow: density variation below Ma^2.
-//! - eta x 100 at its viscous limit: bounded, T within 10%; eta = 0 and kT = 0
-//!   (Hamiltonian): total energy conserved to 1e-3 of the kinetic energy.
+//! - Mach 0.3 reverse-Poiseuille flow: density variation below Ma^2 (and growing
+//!   with Ma, about linearly: it is the packing of the sheared lattice).
+//! - eta x 100 at its viscous limit: bounded, T within 10%; eta = 1e-3 without
+//!   noise: the total energy never grows and falls (eta = 0: conservation.rs).
 //! - bonds started at 0.95 and 0.99 R0: they snap back and run, up to a step that
 //!   throws the partner beyond R0 in step 1 (BondBroken, start kept).
 //! - a melt with no solvent (`melt-2d`): 2000 steps bounded, stretch < 0.9.
@@ -22,7 +23,8 @@
 //!
 //! Not repeated here: one, two and zero particles, the minimal box, a bond driven
 //! past `R0` and a blow-up reported as a typed error keeping the last good state
-//! (`errors.rs`); equipartition per noise variant (`equipartition.rs`).
+//! (`errors.rs`); equipartition per noise variant (`equipartition.rs`); energy
+//! conservation to second order at eta = 0, kT = 0 (`conservation.rs`).
 
 use sdpd::noise::NoiseVariant;
 use sdpd::{BodyForce, Chain, Config, Params, Particle, Real, Sim, StepError, Vec3, observe};
@@ -262,39 +264,53 @@ fn background_pressure_below_minus_p0_clumps_the_fluid_until_the_pressure_is_zer
     }
 }
 
-#[test]
-fn reverse_poiseuille_at_mach_0_3_keeps_density_variations_below_ma_squared() {
-    // kT = 0, c = 10, eta = 5, box 16 x 32: g for a Newtonian peak of 0.3 c, run six
-    // start-up times tau_1 = L^2/(4 pi^2 nu) at half the sound limit at that speed.
+/// Reverse-Poiseuille flow at kT = 0, c = 10, eta = 5 in a 16 x 32 box, driven to a
+/// Newtonian peak of `ma c`, run six start-up times `tau_1 = L^2/(4 pi^2 nu)` at half
+/// the sound limit at that speed; then the peak slab speed over c, and the mean
+/// over the last start-up time of `(max - min)/mean` of the density.
+fn mach_run(ma: Real) -> (Real, f64) {
     let (lx, ly) = (16u32, 32u32);
     let l = ly as Real;
-    let (cs, eta, ma) = (10.0, 5.0, 0.3);
+    let (cs, eta) = (10.0, 5.0);
     let g = 32.0 * eta * ma * cs / (l * l);
     let mut c = reduced_2d([lx as Real, l]);
     c.kt = 0.0;
     c.eta = eta;
     c.body = BodyForce::ReversePoiseuille { g };
-    c.dt = 0.5 * 0.25 / (cs + ma * cs);
+    c.dt = 0.5 * 0.25 / (cs + 0.3 * cs);
     let tau = l * l / (4.0 * sdpd::math::PI * sdpd::math::PI * eta);
-    let steps = (6.0 * tau / c.dt) as u64;
+    let steps = (tau / c.dt) as u64;
     let mut sim = lattice_sim(c, &solvent([lx, ly, 1], 0.05));
-    sim.run(steps).expect("stable at Ma 0.3");
+    sim.run(5 * steps).expect("stable");
+    let mut var = 0.0;
+    for _ in 0..20 {
+        sim.run(steps / 20).expect("stable");
+        let d = observe::density(&sim);
+        var += ((d.max - d.min) / d.mean) as f64 / 20.0;
+    }
     let mut slabs = [observe::Slab::default(); 16];
     observe::profile(&sim, &mut slabs);
     let vmax = slabs.iter().map(|s| s.vx.abs()).fold(0.0, sdpd::math::max);
-    let d = observe::density(&sim);
-    let var = (d.max - d.min) / d.mean;
-    let mach = vmax / cs;
+    (vmax / cs, var)
+}
+
+#[test]
+fn reverse_poiseuille_at_mach_0_3_keeps_density_variations_below_ma_squared() {
+    let (m3, v3) = mach_run(0.3);
+    let (m1, v1) = mach_run(0.1);
     println!(
-        "{steps} steps: peak slab speed {vmax:.3} (Ma {mach:.3}), density {:.4}-{:.4}, (max-min)/mean = {var:.4}, Ma^2 = {:.4}",
-        d.min,
-        d.max,
-        mach * mach
+        "Ma {m3:.3}: mean (max-min)/mean density {v3:.4} (Ma^2 = {:.4}); Ma {m1:.3}: {v1:.4} (Ma^2 = {:.4}); ratio {:.2}",
+        m3 * m3,
+        m1 * m1,
+        v3 / v1
     );
     // The lattice viscosity differs from eta by a few percent (flow.rs).
-    assert!((mach / ma - 1.0).abs() < 0.1, "Ma = {mach}");
-    assert!(var < mach * mach, "density variation {var} >= Ma^2");
-    assert!(var > 0.0);
+    assert!((m3 / 0.3 - 1.0).abs() < 0.1, "Ma = {m3}");
+    assert!(v3 < (m3 * m3) as f64, "density variation {v3} >= Ma^2");
+    // A unidirectional shear flow needs no pressure gradient: what varies is the
+    // packing of the sheared lattice, which grows about linearly with Ma (above Ma^2
+    // at Ma 0.1, below it at 0.3).
+    assert!(v1 < v3, "no growth with Ma: {v1} -> {v3}");
 }
 
 #[test]
@@ -317,24 +333,8 @@ fn viscosity_100x_runs_bounded_and_thermal_at_its_viscous_limit() {
     assert!((m - 1.0).abs() < 0.1, "T/T_set = {m} +- {e}");
 }
 
-/// `sum_i Phi(d_i)` with `Phi' = p(m d)/d^2`: the potential energy of the pressure
-/// forces with summation density, `Phi(d) = p0 (m d/rho0)^gamma / ((gamma - 1) d) - b/d`.
-fn pressure_energy(sim: &Sim<'_>) -> f64 {
-    let e = sim.params().config().eos;
-    let (p0, rho0, g, b) = (e.p0 as f64, e.rho0 as f64, e.gamma as f64, e.b as f64);
-    sim.densities()
-        .iter()
-        .enumerate()
-        .map(|(i, &d)| {
-            let d = d as f64;
-            let m = sim.mass(i) as f64;
-            p0 * (m * d / rho0).powf(g) / ((g - 1.0) * d) - b / d
-        })
-        .sum()
-}
-
 fn total_energy(sim: &Sim<'_>) -> f64 {
-    observe::kinetic(sim).energy as f64 + pressure_energy(sim)
+    observe::energy(sim).1 as f64
 }
 
 /// An inviscid, noise-free fluid (`eta = 0`, `kT = 0`) started with Maxwell
@@ -362,10 +362,37 @@ fn energy_drift(n: u32, steps: u64) -> (f64, f64) {
 }
 
 #[test]
-fn inviscid_noise_free_fluid_conserves_its_energy() {
-    let (worst, last) = energy_drift(12, 5000);
-    println!("eta = 0, kT = 0, 5000 steps: max |dE|/K0 = {worst:.3e}, final {last:.3e}");
-    assert!(worst < 1e-3, "energy not conserved: {worst}");
+fn very_low_viscosity_without_noise_stays_bounded_and_only_dissipates() {
+    // eta = 1e-3 (5000 times below the reduced set) and kT = 0 after a thermal start:
+    // nearly inviscid. Energy conservation at eta = 0 is conservation.rs; here the
+    // total energy must never grow beyond the integrator's error, and fall.
+    let mut sim = fluid_2d(12, |c| c.kt = 1.0);
+    let dt = 0.5 * limits(&sim).sound;
+    reconfigure(&mut sim, |c| {
+        c.eta = 1e-3;
+        c.kt = 0.0;
+        c.dt = dt;
+    });
+    let (k0, e0) = observe::energy(&sim);
+    let (k0, e0) = (k0 as f64, e0 as f64);
+    // The largest rise of E above its lowest value so far.
+    let (mut low, mut worst) = (e0, 0.0);
+    for _ in 0..100 {
+        sim.run(100).expect("stable");
+        let e = total_energy(&sim);
+        low = fmin(low, e);
+        worst = fmax(worst, (e - low) / k0);
+    }
+    let (k1, e1) = observe::energy(&sim);
+    let (k1, e1) = (k1 as f64, e1 as f64);
+    println!(
+        "eta = 1e-3, kT = 0, 10^4 steps: largest rise of E above its lowest {worst:.2e} K0, E falls by {:.3} K0, K/K0 = {:.3}",
+        (e0 - e1) / k0,
+        k1 / k0
+    );
+    assert!(worst < 1e-3, "energy grew by {worst} K0");
+    assert!(e1 < e0, "no dissipation");
+    assert!(k1 > 0.1 * k0, "frozen: K/K0 = {}", k1 / k0);
 }
 
 /// A 12 x 12 lattice at rest (no jitter) with one bond between the neighbours 77
