@@ -475,7 +475,7 @@ fn markdown(
         s,
         "on {} in {secs:.0} s ({threads} threads, precision {prec}); 2D: 16 x 16 lattice, {steps} steps at 1 x; \
          3D: 9^3 lattice, Lucy only, {steps3} steps at 1 x; every run covers the same simulated time \
-         (steps / multiple).\n",
+         (steps / multiple; twice that for the melt).\n",
         date(unix)
     );
     let _ = writeln!(

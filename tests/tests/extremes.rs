@@ -101,10 +101,9 @@ fn zero_temperature_relaxes_the_jittered_lattice_to_rest_for_every_variant() {
         let last = observe::kinetic(&sim).energy as f64;
         let d = observe::density(&sim);
         println!(
-            "{}: peak kinetic energy {peak:.3e}, after 1000 steps {last:.3e}, density {:.4}-{:.4}",
+            "{}: peak kinetic energy {peak:.3e}, after 1000 steps {last:.3e}, density spread {spread0:.4} -> {:.4}",
             noise.name(),
-            d.min,
-            d.max
+            d.max - d.min
         );
         // The jitter's pressure imbalance sets the fluid moving; friction alone
         // brings it back to rest on a uniform lattice.

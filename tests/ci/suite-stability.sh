@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Stability suite: a smoke run of the stability-map generator (a few steps per case:
+# it checks that the generator works, the map itself is docs/stability.md), and a
+# longer budget of the random-scene fuzzing than the 64 cases of the plain test run.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+cases=${STABILITY_FUZZ_CASES:-1000}
+
+echo "-- stability map, smoke"
+cargo run --locked --release -q -p sdpd-examples --example stability -- --smoke --threads 2 > /dev/null
+
+echo "-- random scenes, $cases cases per property"
+PROPTEST_CASES=$cases cargo test --locked --release -q -p sdpd-tests --test random_scenes
