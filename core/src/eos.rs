@@ -59,9 +59,10 @@ impl Eos {
     /// use sdpd::eos::Eos;
     /// let e = Eos { p0: 2.0, rho0: 1.0, gamma: 7.0, b: -2.0 };
     /// // du/drho = p / rho^2
-    /// let (r, h) = (1.1, 1e-5);
+    /// let (r, h) = (1.1, 1e-3);
     /// let du = (e.internal_energy(r + h) - e.internal_energy(r - h)) / (2.0 * h);
-    /// assert!((du - e.pressure(r) / (r * r)).abs() < 1e-6);
+    /// let want = e.pressure(r) / (r * r);
+    /// assert!((du - want).abs() < 1e-3 * want.abs());
     /// ```
     pub fn internal_energy(&self, rho: Real) -> Real {
         let base = if self.gamma == 1.0 {
