@@ -540,24 +540,24 @@ fn long_run_1e5_steps_temperature_drift_is_bounded() {
     long_temperature(100_000);
 }
 
-/// Ten times longer than the 10^5 version (about a minute).
+/// Ten times longer than the 10^5 version (one to a few minutes).
 #[test]
 #[ignore = "10^6 steps: run with --ignored"]
 fn long_run_1e6_steps_energy_drift_is_bounded() {
     long_energy(1_000_000, 2e-3);
 }
 
-/// Ten times longer than the 10^5 version (about a minute).
+/// Ten times longer than the 10^5 version (one to a few minutes).
 #[test]
 #[ignore = "10^6 steps: run with --ignored"]
 fn long_run_1e6_steps_temperature_drift_is_bounded() {
     long_temperature(1_000_000);
 }
 
-/// The default scene for 10^6 steps without a failure. Too long for CI (about an
-/// hour on one core): run with `--ignored` (docs/stability.md).
+/// The default scene for 10^6 steps without a failure. Too long for CI (about 20
+/// minutes of one core): run with `--ignored` (docs/stability.md).
 #[test]
-#[ignore = "10^6 steps of the default scene: about an hour"]
+#[ignore = "10^6 steps of the default scene: about 20 minutes"]
 fn default_scene_runs_1e6_steps() {
     let scene = sdpd::preset::default_scene();
     let mut store = HeapStore::new(scene.sizes().expect("sizes"));
