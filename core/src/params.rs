@@ -137,6 +137,18 @@ impl Params {
                 });
             }
         }
+        // Cell indices are u32: the grid must hold at most 2^32 - 1 cells.
+        let mut cells: f64 = 1.0;
+        for a in 0..cfg.dim as usize {
+            cells *= math::floor(cfg.box_len[a] / cfg.support) as f64;
+        }
+        if cells >= u32::MAX as f64 {
+            return Err(ParamError::range(
+                "support",
+                cfg.support,
+                "large enough that the box holds fewer than 2^32 cells of the support",
+            ));
+        }
         positive("eos.p0", cfg.eos.p0)?;
         positive("eos.rho0", cfg.eos.rho0)?;
         check(

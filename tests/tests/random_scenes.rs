@@ -417,7 +417,6 @@ fn set_field(c: &mut Config, name: &str, v: f64) {
 /// truncate. Fix: reject in `Params::new` a box of more than `u32::MAX` cells,
 /// naming the box axis.
 #[test]
-#[ignore = "core bug: Params::new accepts boxes whose cell count overflows usize / u32 (see doc comment)"]
 fn a_box_with_more_cells_than_u32_indices_is_rejected() {
     let mut c = Config::reduced(9);
     c.box_len = [1e4; 3]; // 3704^3 = 5.1e10 cells
