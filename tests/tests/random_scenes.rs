@@ -409,13 +409,10 @@ fn set_field(c: &mut Config, name: &str, v: f64) {
     }
 }
 
-/// Found by the invalid-parameter fuzzing above. `Params::new` accepts any finite
-/// positive box and support, but the cell grid has `prod floor(L_a / h)` cells: for
-/// a huge box or a tiny support that product overflows `usize` (`CellGrid::cells`, a panic in debug builds, a
-/// wrapped count and an out-of-bounds index or an impossible allocation in
-/// release), and above `u32::MAX` cells the `u32` cell indices of the binning
-/// truncate. Fix: reject in `Params::new` a box of more than `u32::MAX` cells,
-/// naming the box axis.
+/// Found by the invalid-parameter fuzzing above: the cell grid has
+/// `prod floor(L_a / h)` cells, which for a huge box or a tiny support overflowed
+/// `usize` and the `u32` cell indices. `Params::new` now rejects a grid of 2^32 cells
+/// or more, naming the support.
 #[test]
 fn a_box_with_more_cells_than_u32_indices_is_rejected() {
     let mut c = Config::reduced(9);
