@@ -7,6 +7,16 @@ use sdpd::{Real, Vec3};
 
 const DRAWS: u32 = 1_000_000;
 
+/// The normal methods whose deviates are exact in this build: micromath's
+/// approximate `ln`, `sin` and `cos` bias Box-Muller's variance by about 8%, so
+/// micromath builds must use the ziggurat (the default) or uniform deviates.
+fn methods() -> Vec<NormalMethod> {
+    NormalMethod::ALL
+        .into_iter()
+        .filter(|&m| !(sdpd::BACKEND == "micromath" && m == NormalMethod::BoxMuller))
+        .collect()
+}
+
 /// An orthonormal frame whose first vector is `e`.
 fn frame(e: Vec3, dim: u8) -> [Vec3; 3] {
     if dim == 2 {
@@ -94,7 +104,7 @@ fn assert_cov(c: [[f64; 3]; 3], want: [f64; 3], what: &str) {
 
 #[test]
 fn pair_draws_have_the_reference_covariance() {
-    for method in NormalMethod::ALL {
+    for method in methods() {
         for dim in [2u8, 3] {
             for v in NoiseVariant::ALL {
                 let shape = Shape::new(v, dim);
@@ -127,19 +137,13 @@ fn exact_sampler_matches_the_matrix_definitions() {
         let d = dim as Real;
         // Full: dW e, covariance I (units of 2 kT gamma).
         let full = covariance(dim, |k, e| {
-            let m = dw(
-                &mut Stream::new(3, 0, 1, k, 0, NormalMethod::BoxMuller),
-                dim,
-            );
+            let m = dw(&mut Stream::new(3, 0, 1, k, 0, NormalMethod::Ziggurat), dim);
             mat_vec(&m, e)
         });
         assert_cov(full, expected(NoiseVariant::Full, dim), "dW e");
         // S = (dW + dW^T)/2, amplitude^2 4 kT gamma: sqrt(2) S e in units of 2 kT gamma.
         let sym = |k: u32, e: &Vec3, traceless: bool| {
-            let m = dw(
-                &mut Stream::new(3, 0, 2, k, 0, NormalMethod::BoxMuller),
-                dim,
-            );
+            let m = dw(&mut Stream::new(3, 0, 2, k, 0, NormalMethod::Ziggurat), dim);
             let mut s = [Vec3::zeros(); 3];
             for a in 0..dim as usize {
                 for b in 0..dim as usize {
@@ -167,7 +171,7 @@ fn normal_methods_have_their_documented_moments() {
     // ziggurat's tail path starts at 3.44). Variance-matched uniform: kurtosis 9/5,
     // nothing beyond sqrt 3.
     let n = 2_000_000u32;
-    for method in NormalMethod::ALL {
+    for method in methods() {
         let (mut m2, mut m4, mut over2, mut over35, mut m1) = (0.0f64, 0.0f64, 0u32, 0u32, 0.0f64);
         for k in 0..n / 2 {
             let mut s = Stream::new(99, 0, 1, k, 0, method);
