@@ -109,7 +109,7 @@ record() { # target backend logfile
 }
 
 for b in "${backends[@]}"; do
-  f=$(features "$b"); sdf=${f:+--features sdpd/$b}
+  f=$(features "$b"); sdf=${f:+--features $b}
 
   echo "-- x86_64, $b: cargo test (tests/tests/golden.rs)"
   log="$out/x86_64-$b.log"

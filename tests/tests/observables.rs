@@ -139,7 +139,8 @@ fn rouse_modes_of_a_cosine_chain() {
     let sim = particle_sim(&cfg, &parts, &[Chain { first: 0, len: n }]).unwrap();
     let mut modes = [Vec3::zeros(); 8];
     observe::rouse_modes(&sim, 0, &mut modes);
-    let tol = if SINGLE { 1e-5 } else { 1e-12 };
+    // The cosines come from the maths shim: micromath's are approximate.
+    let tol = if SINGLE { 1e-5 } else { 1e-12 } + 4.0 * a * sdpd::math::ACCURACY;
     for (p, x) in modes.iter().enumerate() {
         let want = if p + 1 == q { a / 2.0 } else { 0.0 };
         assert!(
@@ -170,10 +171,11 @@ fn structure_factor_of_a_dimer_and_its_limits() {
     for (k, s) in ks.iter().zip(out) {
         let x = k * 1.1;
         let want = 1.0 + x.sin() / x;
-        assert!((s - want).abs() < 1e-5, "S({k}) = {s}, expected {want}");
+        let tol = 1e-5 + 4.0 * sdpd::math::ACCURACY;
+        assert!((s - want).abs() < tol, "S({k}) = {s}, expected {want}");
     }
     // S(0) -> N; too small a scratch is refused.
-    assert!((out[0] - 2.0).abs() < 1e-6);
+    assert!((out[0] - 2.0).abs() < 1e-6 + 4.0 * sdpd::math::ACCURACY);
     assert!(!observe::structure_factor(
         &sim,
         0,
