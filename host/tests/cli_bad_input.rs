@@ -284,7 +284,7 @@ fn capacity_beyond_memory() {
     refused(
         d.path(),
         &["run", "golden", "--set", "kernel.support=1e-9"],
-        &["kernel.support", "cells", "allowed at most"],
+        &["kernel.support = 1e-9", "allowed", "2^32 cells"],
     );
 }
 
