@@ -65,6 +65,12 @@ enum Command {
   sdpd resume out/default.ckpt --steps 500    # 500 more steps
   sdpd resume out/a.ckpt --scene a.toml       # refuse unless a.toml is the checkpoint's scene")]
     Resume(ResumeArgs),
+    /// Measure the paper's quantities from one or more traces.
+    Analyze(crate::analyze::AnalyzeArgs),
+    /// Run a scene over chain lengths and seeds, then analyze the traces.
+    Sweep(crate::analyze::SweepArgs),
+    /// Write a scene as the input of another engine (LAMMPS).
+    Export(crate::export::ExportArgs),
 }
 
 #[derive(Args, Debug, Clone)]
@@ -552,6 +558,9 @@ pub fn main() -> i32 {
         Command::Scenes(a) => cmd_scenes(a),
         Command::Inspect { trace } => crate::inspect::report(trace).map(|s| print!("{s}")),
         Command::Resume(a) => cmd_resume(a),
+        Command::Analyze(a) => crate::analyze::cmd_analyze(a),
+        Command::Sweep(a) => crate::analyze::cmd_sweep(a),
+        Command::Export(a) => crate::export::cmd_export(a),
     };
     match r {
         Ok(()) => 0,

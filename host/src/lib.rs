@@ -2,9 +2,11 @@
 //! traces, checkpoints and the `sdpd` command line. No physics lives here: every
 //! force, integrator, scene builder and observable comes from the core.
 
+pub mod analyze;
 pub mod checkpoint;
 pub mod cli;
 pub mod error;
+pub mod export;
 pub mod inspect;
 pub mod keys;
 pub mod progress;
