@@ -270,28 +270,7 @@ pub fn default_scene() -> &'static Scene {
     &PRESETS[0]
 }
 
-/// Setting up a scene failed.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum SetupError {
-    /// A model parameter is invalid.
-    Param(crate::ParamError),
-    /// The lattice or chains are invalid.
-    Scene(crate::scene::SceneError),
-    /// The particles could not be built into a simulation.
-    Build(crate::BuildError),
-}
-
-impl core::fmt::Display for SetupError {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        match self {
-            SetupError::Param(e) => e.fmt(f),
-            SetupError::Scene(e) => e.fmt(f),
-            SetupError::Build(e) => e.fmt(f),
-        }
-    }
-}
-
-impl core::error::Error for SetupError {}
+pub use crate::scene::SetupError;
 
 impl Scene {
     /// Validated parameters.
@@ -309,11 +288,6 @@ impl Scene {
     /// Build the scene in `slices` (at least [`Scene::sizes`]): lattice, chains,
     /// Maxwell velocities at `config.kt`, initial forces.
     pub fn build<'a>(&self, slices: crate::Slices<'a>) -> Result<crate::Sim<'a>, SetupError> {
-        let p = self.params()?;
-        let mut b = crate::Builder::new(p, slices).map_err(SetupError::Build)?;
-        self.lattice
-            .populate(&mut b, self.config.kt)
-            .map_err(SetupError::Scene)?;
-        b.build().map_err(SetupError::Build)
+        self.lattice.build(self.params()?, slices, self.config.kt)
     }
 }

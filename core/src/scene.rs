@@ -200,6 +200,19 @@ impl Lattice {
         Ok(())
     }
 
+    /// Build the scene under `params` in `slices` (at least [`Lattice::sizes`]):
+    /// [`Lattice::populate`] with Maxwell velocities at `kt`, then initial forces.
+    pub fn build<'a>(
+        &self,
+        params: crate::Params,
+        slices: crate::Slices<'a>,
+        kt: Real,
+    ) -> Result<crate::Sim<'a>, SetupError> {
+        let mut b = Builder::new(params, slices).map_err(SetupError::Build)?;
+        self.populate(&mut b, kt).map_err(SetupError::Scene)?;
+        b.build().map_err(SetupError::Build)
+    }
+
     /// Add the scene to a builder: particles (ids = serpentine site numbers), chains
     /// and their bonds, Maxwell velocities at `kt` (zero when `kt = 0`) with zero
     /// total momentum.
@@ -273,3 +286,26 @@ impl Lattice {
         Ok(())
     }
 }
+
+/// Setting up a scene failed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SetupError {
+    /// A model parameter is invalid.
+    Param(crate::ParamError),
+    /// The lattice or chains are invalid.
+    Scene(SceneError),
+    /// The particles could not be built into a simulation.
+    Build(crate::BuildError),
+}
+
+impl core::fmt::Display for SetupError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            SetupError::Param(e) => e.fmt(f),
+            SetupError::Scene(e) => e.fmt(f),
+            SetupError::Build(e) => e.fmt(f),
+        }
+    }
+}
+
+impl core::error::Error for SetupError {}

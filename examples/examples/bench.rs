@@ -2,17 +2,21 @@
 //! one row per physics option, so the cost of each switched-on term shows.
 //!
 //! ```text
-//! cargo run --release -p sdpd-examples --example bench -- [--steps N] [--n SITES]
+//! cargo run --release -p sdpd-examples --example bench -- [--steps N] [--n SITES] [--case KEY]...
 //! ```
+//!
+//! `--case` (repeatable) runs only the named rows: `er`, `kt0`, `chains`, `rpf`,
+//! `full`, `central`; `--list` prints the keys.
 
 use sdpd::noise::NoiseVariant;
 use sdpd::scene::{Lattice, Placement};
 use sdpd::storage::BYTES_PER_PARTICLE;
-use sdpd::{BodyForce, Builder, Config, Params};
+use sdpd::{BodyForce, Config, Params};
 use sdpd_cli::HeapStore;
 use std::time::Instant;
 
 struct Row {
+    key: &'static str,
     name: &'static str,
     kt: f64,
     chains: u32,
@@ -24,17 +28,27 @@ fn main() {
     let mut steps = 20u64;
     let mut n = 44u32;
     let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut cases: Vec<String> = Vec::new();
+    let mut list = false;
     let mut i = 0;
     while i < args.len() {
+        let value = || args.get(i + 1).cloned().unwrap_or_default();
         match args[i].as_str() {
-            "--steps" => steps = args[i + 1].parse().expect("--steps N"),
-            "--n" => n = args[i + 1].parse().expect("--n SITES"),
+            "--steps" => steps = value().parse().expect("--steps N"),
+            "--n" => n = value().parse().expect("--n SITES"),
+            "--case" => cases.push(value()),
+            "--list" => {
+                list = true;
+                i += 1;
+                continue;
+            }
             other => panic!("unknown argument {other}"),
         }
         i += 2;
     }
     let rows = [
         Row {
+            key: "er",
             name: "noise on (espanol-revenga)",
             kt: 1.0,
             chains: 0,
@@ -42,6 +56,7 @@ fn main() {
             noise: NoiseVariant::EspanolRevenga,
         },
         Row {
+            key: "kt0",
             name: "kT = 0 (no noise pass)",
             kt: 0.0,
             chains: 0,
@@ -49,6 +64,7 @@ fn main() {
             noise: NoiseVariant::EspanolRevenga,
         },
         Row {
+            key: "chains",
             name: "noise on, 200 chains of 20",
             kt: 1.0,
             chains: 200,
@@ -56,6 +72,7 @@ fn main() {
             noise: NoiseVariant::EspanolRevenga,
         },
         Row {
+            key: "rpf",
             name: "noise on, reverse-Poiseuille",
             kt: 1.0,
             chains: 0,
@@ -63,6 +80,7 @@ fn main() {
             noise: NoiseVariant::EspanolRevenga,
         },
         Row {
+            key: "full",
             name: "noise on (full)",
             kt: 1.0,
             chains: 0,
@@ -70,6 +88,7 @@ fn main() {
             noise: NoiseVariant::Full,
         },
         Row {
+            key: "central",
             name: "noise on (central)",
             kt: 1.0,
             chains: 0,
@@ -77,6 +96,23 @@ fn main() {
             noise: NoiseVariant::Central,
         },
     ];
+    if list {
+        for r in &rows {
+            println!("{:<8} {}", r.key, r.name);
+        }
+        return;
+    }
+    for c in &cases {
+        if !rows.iter().any(|r| r.key == c) {
+            let keys: Vec<_> = rows.iter().map(|r| r.key).collect();
+            eprintln!("--case {c}: no such case: allowed {}", keys.join(", "));
+            std::process::exit(2);
+        }
+    }
+    let rows: Vec<&Row> = rows
+        .iter()
+        .filter(|r| cases.is_empty() || cases.iter().any(|c| c == r.key))
+        .collect();
     println!(
         "sdpd {} core benchmark: {n}^3 = {} particles, Lucy h = 2.7 dx, {steps} steps per row, precision {}",
         sdpd::VERSION,
@@ -91,7 +127,7 @@ fn main() {
         "{:<32} {:>10} {:>10} {:>16} {:>8}",
         "case", "particles", "seconds", "particle-steps/s", "B/part"
     );
-    for r in &rows {
+    for r in rows {
         let mut cfg = Config::reduced(n);
         cfg.kt = r.kt as sdpd::Real;
         cfg.noise = r.noise;
@@ -111,9 +147,9 @@ fn main() {
         let params = Params::new(&cfg).expect("parameters");
         let sizes = lattice.sizes(params.cells());
         let mut store = HeapStore::new(sizes);
-        let mut b = Builder::new(params, store.slices()).expect("storage");
-        lattice.populate(&mut b, cfg.kt).expect("scene");
-        let mut sim = b.build().expect("build");
+        let mut sim = lattice
+            .build(params, store.slices(), cfg.kt)
+            .expect("scene");
         sim.run(2).expect("warm-up");
         let t = Instant::now();
         sim.run(steps).expect("run");

@@ -7,7 +7,7 @@
 //! ```
 
 use sdpd::scene::{Lattice, Placement};
-use sdpd::{Builder, Config, Params, Real};
+use sdpd::{Config, Params, Real};
 use sdpd_cli::HeapStore;
 use std::time::Instant;
 
@@ -65,9 +65,9 @@ fn main() {
         let params = Params::new(&cfg).expect("parameters");
         let sizes = lattice.sizes(params.cells());
         let mut store = HeapStore::new(sizes);
-        let mut b = Builder::new(params, store.slices()).expect("storage");
-        lattice.populate(&mut b, cfg.kt).expect("scene");
-        let mut sim = b.build().expect("build");
+        let mut sim = lattice
+            .build(params, store.slices(), cfg.kt)
+            .expect("scene");
         sim.run(1).expect("warm-up");
         // About 0.6 million particle-steps per timing, at least 2 steps.
         let steps = (600_000 / count).max(2);

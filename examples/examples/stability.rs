@@ -38,7 +38,7 @@
 use sdpd::kernel::KernelKind;
 use sdpd::noise::NoiseVariant;
 use sdpd::scene::{Lattice, Placement};
-use sdpd::{BodyForce, Builder, Config, Params, Real, Sim, StepError, observe};
+use sdpd::{BodyForce, Config, Params, Real, Sim, StepError, observe};
 use sdpd_cli::HeapStore;
 use std::fmt::Write as _;
 use std::sync::Mutex;
@@ -229,9 +229,9 @@ fn run(case: &Case) -> Result1 {
     let (mut cfg, lattice) = scene(case);
     let params = Params::new(&cfg).expect("valid scene");
     let mut store = HeapStore::new(lattice.sizes(params.cells()));
-    let mut b = Builder::new(params, store.slices()).expect("storage");
-    lattice.populate(&mut b, cfg.kt).expect("scene");
-    let mut sim = b.build().expect("build");
+    let mut sim = lattice
+        .build(params, store.slices(), cfg.kt)
+        .expect("scene");
     let limits = sdpd_cli::setup::start_limits(&sim);
     let base = limits.as_array()[case.limit as usize];
     cfg.dt = base * case.multiple as Real;

@@ -31,9 +31,7 @@ pub fn lattice_sim(mut cfg: Config, lattice: &Lattice) -> Sim<'static> {
     cfg.dx = lattice.dx;
     let p = Params::new(&cfg).expect("valid parameters");
     let store = leak(lattice.sizes(p.cells()));
-    let mut b = Builder::new(p, store.slices()).expect("storage");
-    lattice.populate(&mut b, cfg.kt).expect("scene");
-    b.build().expect("build")
+    lattice.build(p, store.slices(), cfg.kt).expect("scene")
 }
 
 /// Build a simulation from explicit particles and chains.
