@@ -15,6 +15,15 @@ pub enum ParamError {
         /// The allowed range, in words (`"> 0 and finite"`).
         allowed: &'static str,
     },
+    /// `field` names an option this build cannot honour.
+    Unsupported {
+        /// Name of the parameter (`normals`, ...).
+        field: &'static str,
+        /// The rejected option, by its scene-file name.
+        value: &'static str,
+        /// What this build allows instead, in words.
+        allowed: &'static str,
+    },
     /// Fewer than 3 cells of the kernel support fit along `axis`.
     BoxTooSmall {
         /// 0, 1, 2 for x, y, z.
@@ -48,6 +57,14 @@ impl fmt::Display for ParamError {
             } => {
                 write!(f, "{field} = {value} is out of range: allowed {allowed}")
             }
+            ParamError::Unsupported {
+                field,
+                value,
+                allowed,
+            } => write!(
+                f,
+                "{field} = \"{value}\" is not supported by this build: allowed {allowed}"
+            ),
             ParamError::BoxTooSmall {
                 axis,
                 length,

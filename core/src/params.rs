@@ -173,6 +173,15 @@ impl Params {
             positive(MASS_FIELDS[k], cfg.masses[k])?;
             inv_mass[k] = 1.0 / cfg.masses[k];
         }
+        // micromath's approximate ln, sin and cos bias Box-Muller's variance by ~8%,
+        // and so the temperature: the ziggurat and uniform deviates need only `sqrt`.
+        if cfg!(feature = "micromath") && cfg.normals == NormalMethod::BoxMuller && cfg.kt > 0.0 {
+            return Err(ParamError::Unsupported {
+                field: "normals",
+                value: "box-muller",
+                allowed: "\"ziggurat\" or \"uniform\" in a micromath build (its approximate ln, sin and cos bias Box-Muller's variance by ~8%)",
+            });
+        }
         positive("dt", cfg.dt)?;
         check(
             cfg.lambda >= 0.0 && cfg.lambda <= 1.0,

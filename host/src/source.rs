@@ -131,6 +131,7 @@ pub fn file_key(core_field: &str, spec: &Spec) -> String {
         "fene.r0" => "chains.r0".into(),
         "kinds" => "particles.kinds".into(),
         "dt" => "time.dt".into(),
+        "normals" => "noise.normals".into(),
         "lambda" => "time.lambda".into(),
         "body.gx" => "body.g[0]".into(),
         "body.gy" => "body.g[1]".into(),
@@ -157,6 +158,17 @@ pub fn param_failure(e: &ParamError, spec: &Spec, src: &Source) -> Failure {
                 format!("{key} = {value}")
             };
             src.bad(&key, format!("{shown} is out of range: allowed {allowed}"))
+        }
+        ParamError::Unsupported {
+            field,
+            value,
+            allowed,
+        } => {
+            let key = file_key(field, spec);
+            src.bad(
+                &key,
+                format!("{key} = \"{value}\" is not supported by this build: allowed {allowed}"),
+            )
         }
         ParamError::BoxTooSmall {
             axis,

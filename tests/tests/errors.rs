@@ -62,6 +62,34 @@ fn every_invalid_parameter_is_named_with_its_value() {
 }
 
 #[test]
+fn box_muller_normals_are_refused_only_by_micromath_builds() {
+    let mut c = Config::reduced(9);
+    c.normals = sdpd::noise::NormalMethod::BoxMuller;
+    let r = Params::new(&c);
+    if sdpd::BACKEND == "micromath" {
+        match r {
+            Err(
+                e @ ParamError::Unsupported {
+                    field: "normals", ..
+                },
+            ) => {
+                let msg = e.to_string();
+                assert!(
+                    msg.contains("box-muller") && msg.contains("allowed"),
+                    "{msg}"
+                );
+            }
+            other => panic!("expected the micromath build to refuse box-muller, got {other:?}"),
+        }
+        // Without noise no deviate is drawn: nothing to refuse.
+        c.kt = 0.0;
+        assert!(Params::new(&c).is_ok());
+    } else {
+        assert!(r.is_ok(), "{r:?}");
+    }
+}
+
+#[test]
 fn box_smaller_than_three_kernel_supports_is_rejected() {
     let mut c = Config::reduced(9);
     c.box_len[1] = 8.0; // 3 * 2.7 = 8.1 needed

@@ -301,6 +301,9 @@ proptest! {
                         prop_assert!(msg.contains(field) && msg.contains("allowed"), "{}", msg)
                     }
                     ParamError::BoxTooSmall { .. } => prop_assert!(msg.contains("box."), "{}", msg),
+                    ParamError::Unsupported { field, .. } => {
+                        prop_assert!(msg.contains(field) && msg.contains("allowed"), "{}", msg)
+                    }
                 }
                 return Ok(());
             }
