@@ -138,6 +138,23 @@ impl CellGrid {
         order: &[u32],
         start: &[u32],
         cutoff: Real,
+        f: F,
+    ) {
+        self.for_each_pair_in(0..self.cells(), pos, order, start, cutoff, f)
+    }
+
+    /// [`CellGrid::for_each_pair`] for the pairs whose first cell (the one the half
+    /// stencil starts from) lies in `cells`, in the same order: visiting consecutive
+    /// ranges one after the other visits exactly the pairs of the whole grid, in the
+    /// whole grid's order.
+    #[inline(always)]
+    pub fn for_each_pair_in<F: FnMut(usize, usize, Vec3, Real)>(
+        &self,
+        cells: core::ops::Range<usize>,
+        pos: &[Vec3],
+        order: &[u32],
+        start: &[u32],
+        cutoff: Real,
         mut f: F,
     ) {
         let n = pos.len() as u32;
@@ -146,39 +163,35 @@ impl CellGrid {
         let stencil: &[[i32; 3]] = if self.dim == 3 { &STENCIL3 } else { &STENCIL2 };
         let end = |c: usize| if c + 1 < nc { start[c + 1] } else { n } as usize;
         let [nx, ny, nz] = self.n;
-        for ix in 0..nx {
-            for iy in 0..ny {
-                for iz in 0..nz {
-                    let c = (ix * ny + iy) * nz + iz;
-                    let cell = &order[start[c] as usize..end(c)];
-                    // Same cell: each unordered pair once.
-                    for (a, &i) in cell.iter().enumerate() {
-                        let pi = pos[i as usize];
-                        for &j in &cell[a + 1..] {
-                            let rij = pi - pos[j as usize];
-                            let r2 = rij.norm_squared();
-                            if r2 < rc2 {
-                                f(i as usize, j as usize, rij, r2);
-                            }
-                        }
+        for c in cells.start..cells.end.min(nc) {
+            let (ix, iy, iz) = (c / (ny * nz), (c / nz) % ny, c % nz);
+            let cell = &order[start[c] as usize..end(c)];
+            // Same cell: each unordered pair once.
+            for (a, &i) in cell.iter().enumerate() {
+                let pi = pos[i as usize];
+                for &j in &cell[a + 1..] {
+                    let rij = pi - pos[j as usize];
+                    let r2 = rij.norm_squared();
+                    if r2 < rc2 {
+                        f(i as usize, j as usize, rij, r2);
                     }
-                    for o in stencil {
-                        let (jx, sx) = wrap(ix, o[0], nx, self.len[0]);
-                        let (jy, sy) = wrap(iy, o[1], ny, self.len[1]);
-                        let (jz, sz) = wrap(iz, o[2], nz, self.len[2]);
-                        let d = (jx * ny + jy) * nz + jz;
-                        // Periodic image of the neighbour cell as seen from cell c.
-                        let shift = Vec3::new(sx, sy, sz);
-                        let other = &order[start[d] as usize..end(d)];
-                        for &i in cell {
-                            let pi = pos[i as usize] - shift;
-                            for &j in other {
-                                let rij = pi - pos[j as usize];
-                                let r2 = rij.norm_squared();
-                                if r2 < rc2 {
-                                    f(i as usize, j as usize, rij, r2);
-                                }
-                            }
+                }
+            }
+            for o in stencil {
+                let (jx, sx) = wrap(ix, o[0], nx, self.len[0]);
+                let (jy, sy) = wrap(iy, o[1], ny, self.len[1]);
+                let (jz, sz) = wrap(iz, o[2], nz, self.len[2]);
+                let d = (jx * ny + jy) * nz + jz;
+                // Periodic image of the neighbour cell as seen from cell c.
+                let shift = Vec3::new(sx, sy, sz);
+                let other = &order[start[d] as usize..end(d)];
+                for &i in cell {
+                    let pi = pos[i as usize] - shift;
+                    for &j in other {
+                        let rij = pi - pos[j as usize];
+                        let r2 = rij.norm_squared();
+                        if r2 < rc2 {
+                            f(i as usize, j as usize, rij, r2);
                         }
                     }
                 }

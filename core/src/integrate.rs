@@ -16,6 +16,7 @@
 
 use crate::cells::wrap_coord;
 use crate::error::{Quantity, StepError};
+use crate::exec::{Runner, Serial};
 use crate::math;
 use crate::sdpd;
 use crate::sim::Sim;
@@ -24,6 +25,12 @@ use crate::storage::Eval;
 impl Sim<'_> {
     /// Advance one time step.
     pub fn step(&mut self) -> Result<(), StepError> {
+        self.step_with(&mut Serial)
+    }
+
+    /// Advance one time step, running the pair passes with `runner`. Any runner
+    /// that keeps the [`Runner`] contract gives the same bits as [`Sim::step`].
+    pub fn step_with<R: Runner>(&mut self, runner: &mut R) -> Result<(), StepError> {
         let next = self.step + 1;
         let cfg = *self.params.config();
         let inv_m = *self.params.inv_mass();
@@ -49,7 +56,7 @@ impl Sim<'_> {
             s.vel_next[i] = s.vel[i] + a * (lam * dt);
         }
         let (st, mut w) = self.s.split(n, self.nb, Eval::Next);
-        let res = sdpd::forces(&self.params, &self.grid, st, &mut w, next);
+        let res = sdpd::forces(&self.params, &self.grid, st, &mut w, next, runner);
         let res = res.and_then(|()| {
             let limit = 10.0 * cfg.eos.sound_speed();
             let limit2 = limit * limit;
@@ -96,8 +103,13 @@ impl Sim<'_> {
 
     /// Advance `steps` steps, stopping at the first failure.
     pub fn run(&mut self, steps: u64) -> Result<(), StepError> {
+        self.run_with(steps, &mut Serial)
+    }
+
+    /// [`Sim::run`] with the pair passes run by `runner` (same bits).
+    pub fn run_with<R: Runner>(&mut self, steps: u64, runner: &mut R) -> Result<(), StepError> {
         for _ in 0..steps {
-            self.step()?;
+            self.step_with(runner)?;
         }
         Ok(())
     }

@@ -38,6 +38,7 @@ compile_error!("the `micromath` feature needs `f32`");
 pub mod cells;
 pub mod eos;
 pub mod error;
+pub mod exec;
 pub mod fene;
 pub mod hash;
 pub mod integrate;
@@ -83,6 +84,7 @@ pub const BACKEND: &str = if cfg!(feature = "micromath") {
 pub type Vec3 = nalgebra::Vector3<Real>;
 
 pub use error::{BuildError, CapacityError, ParamError, Quantity, StepError};
+pub use exec::{PairPass, Runner, Serial};
 pub use params::{BodyForce, Config, Limits, MAX_KINDS, Params};
 pub use sim::{Builder, Particle, Sim};
 pub use storage::{Chain, Owned, Sizes, Slices};

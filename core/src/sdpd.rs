@@ -20,6 +20,7 @@
 
 use crate::cells::{CellGrid, min_image};
 use crate::error::{Quantity, StepError};
+use crate::exec::{PairPass, Runner};
 use crate::fene::Bond;
 use crate::noise::{NoiseVariant, Shape, StepKey, TAG_PAIR};
 use crate::params::{BodyForce, Params};
@@ -46,30 +47,60 @@ pub(crate) struct State<'s> {
     pub bonds: &'s [Bond],
 }
 
+/// The density pass: `W(r_ij)` of every pair within the support.
+struct DensityPass<'s> {
+    p: &'s Params,
+    grid: &'s CellGrid,
+    pos: &'s [Vec3],
+    order: &'s [u32],
+    cell_start: &'s [u32],
+}
+
+impl PairPass for DensityPass<'_> {
+    type Value = Real;
+
+    fn cells(&self) -> usize {
+        self.grid.cells()
+    }
+
+    #[inline(always)]
+    fn visit<F: FnMut(u32, u32, Real)>(&self, cells: core::ops::Range<usize>, mut emit: F) {
+        let k = self.p.kernel();
+        self.grid.for_each_pair_in(
+            cells,
+            self.pos,
+            self.order,
+            self.cell_start,
+            k.support(),
+            |i, j, _, r2| emit(i as u32, j as u32, k.w(math::sqrt(r2))),
+        );
+    }
+}
+
 /// Bin the particles and compute densities, `1/d` and `p/d^2`.
-pub(crate) fn density(
+pub(crate) fn density<R: Runner>(
     p: &Params,
     grid: &CellGrid,
     st: State<'_>,
     w: &mut Work<'_>,
     step: u64,
+    runner: &mut R,
 ) -> Result<(), StepError> {
     let n = st.pos.len();
     grid.bin(st.pos, w.cell_of, w.order, w.cell_start);
-    let k = p.kernel();
     let dens = &mut w.dens[..n];
-    dens.fill(k.w(0.0));
-    grid.for_each_pair(
-        st.pos,
-        &w.order[..n],
-        w.cell_start,
-        k.support(),
-        |i, j, _, r2| {
-            let wij = k.w(math::sqrt(r2));
-            dens[i] += wij;
-            dens[j] += wij;
-        },
-    );
+    dens.fill(p.kernel().w(0.0));
+    let pass = DensityPass {
+        p,
+        grid,
+        pos: st.pos,
+        order: &w.order[..n],
+        cell_start: w.cell_start,
+    };
+    runner.run(&pass, |i, j, wij| {
+        dens[i as usize] += wij;
+        dens[j as usize] += wij;
+    });
     let cfg = p.config();
     for i in 0..n {
         let d = dens[i];
@@ -108,14 +139,15 @@ const ER: u8 = 1;
 const CENTRAL: u8 = 2;
 
 /// Compute densities and all forces at `step` for the state `st`.
-pub(crate) fn forces(
+pub(crate) fn forces<R: Runner>(
     p: &Params,
     grid: &CellGrid,
     st: State<'_>,
     w: &mut Work<'_>,
     step: u64,
+    runner: &mut R,
 ) -> Result<(), StepError> {
-    density(p, grid, st, w, step)?;
+    density(p, grid, st, w, step, runner)?;
     let n = st.pos.len();
     w.force[..n].fill(Vec3::zeros());
     let force = &mut *w.force;
@@ -125,9 +157,16 @@ pub(crate) fn forces(
         order: &w.order[..n],
         cell_start: w.cell_start,
     };
-    pair_forces(p, grid, st, dens, step, |i, j, _, fij| {
-        force[i] += *fij;
-        force[j] -= *fij;
+    let pass = ForcePass {
+        p,
+        grid,
+        st,
+        d: dens,
+        step,
+    };
+    runner.run(&pass, |i, j, fij| {
+        force[i as usize] += fij;
+        force[j as usize] -= fij;
     });
     if !st.bonds.is_empty() {
         bonds(p, st, w.force, step)?;
@@ -155,6 +194,31 @@ pub(crate) struct Dens<'s> {
     pub cell_start: &'s [u32],
 }
 
+/// The force pass: the total pair force of every pair within the support.
+struct ForcePass<'s> {
+    p: &'s Params,
+    grid: &'s CellGrid,
+    st: State<'s>,
+    d: Dens<'s>,
+    step: u64,
+}
+
+impl PairPass for ForcePass<'_> {
+    type Value = Vec3;
+
+    fn cells(&self) -> usize {
+        self.grid.cells()
+    }
+
+    #[inline(always)]
+    fn visit<F: FnMut(u32, u32, Vec3)>(&self, cells: core::ops::Range<usize>, mut emit: F) {
+        let s = &self;
+        pair_forces_in(s.p, s.grid, s.st, s.d, s.step, cells, |i, j, _, f| {
+            emit(i as u32, j as u32, *f)
+        });
+    }
+}
+
 /// Visit every pair within the support with its total pair force on `i`
 /// (pressure, friction and noise) as `sink(i, j, r_ij, f_ij)`; `-f_ij` acts on `j`.
 pub(crate) fn pair_forces<S: FnMut(usize, usize, &Vec3, &Vec3)>(
@@ -165,18 +229,34 @@ pub(crate) fn pair_forces<S: FnMut(usize, usize, &Vec3, &Vec3)>(
     step: u64,
     sink: S,
 ) {
+    pair_forces_in(p, grid, st, d, step, 0..grid.cells(), sink)
+}
+
+/// [`pair_forces`] for the pairs whose first cell is in `cells`.
+#[inline(always)]
+fn pair_forces_in<S: FnMut(usize, usize, &Vec3, &Vec3)>(
+    p: &Params,
+    grid: &CellGrid,
+    st: State<'_>,
+    d: Dens<'_>,
+    step: u64,
+    c: core::ops::Range<usize>,
+    sink: S,
+) {
     let noise = p.config().kt > 0.0;
     match (p.config().noise, noise) {
         (NoiseVariant::Paper | NoiseVariant::Full, false) => {
-            pairs::<MORRIS, false, S>(p, grid, st, d, step, sink)
+            pairs::<MORRIS, false, S>(p, grid, st, d, step, c, sink)
         }
         (NoiseVariant::Paper | NoiseVariant::Full, true) => {
-            pairs::<MORRIS, true, S>(p, grid, st, d, step, sink)
+            pairs::<MORRIS, true, S>(p, grid, st, d, step, c, sink)
         }
-        (NoiseVariant::EspanolRevenga, false) => pairs::<ER, false, S>(p, grid, st, d, step, sink),
-        (NoiseVariant::EspanolRevenga, true) => pairs::<ER, true, S>(p, grid, st, d, step, sink),
-        (NoiseVariant::Central, false) => pairs::<CENTRAL, false, S>(p, grid, st, d, step, sink),
-        (NoiseVariant::Central, true) => pairs::<CENTRAL, true, S>(p, grid, st, d, step, sink),
+        (NoiseVariant::EspanolRevenga, false) => {
+            pairs::<ER, false, S>(p, grid, st, d, step, c, sink)
+        }
+        (NoiseVariant::EspanolRevenga, true) => pairs::<ER, true, S>(p, grid, st, d, step, c, sink),
+        (NoiseVariant::Central, false) => pairs::<CENTRAL, false, S>(p, grid, st, d, step, c, sink),
+        (NoiseVariant::Central, true) => pairs::<CENTRAL, true, S>(p, grid, st, d, step, c, sink),
     }
 }
 
@@ -187,6 +267,7 @@ fn pairs<const FRICTION: u8, const NOISE: bool, S: FnMut(usize, usize, &Vec3, &V
     st: State<'_>,
     d: Dens<'_>,
     step: u64,
+    cells: core::ops::Range<usize>,
     mut sink: S,
 ) {
     let cfg = p.config();
@@ -202,7 +283,8 @@ fn pairs<const FRICTION: u8, const NOISE: bool, S: FnMut(usize, usize, &Vec3, &V
     let key = StepKey::new(cfg.seed, TAG_PAIR, step);
     let normals = cfg.normals;
     let (pterm, inv_d) = (d.pterm, d.inv_d);
-    grid.for_each_pair(
+    grid.for_each_pair_in(
+        cells,
         st.pos,
         d.order,
         d.cell_start,

@@ -7,6 +7,7 @@
 
 use crate::cells::{CellGrid, min_image, wrap_coord};
 use crate::error::{BuildError, CapacityError};
+use crate::exec::Serial;
 use crate::fene::Bond;
 use crate::params::Params;
 use crate::sdpd::{self, State};
@@ -336,7 +337,7 @@ pub struct Sim<'a> {
 impl<'a> Sim<'a> {
     fn initial_forces(&mut self) -> Result<(), crate::StepError> {
         let (st, mut w) = self.s.split(self.n, self.nb, Eval::Current);
-        sdpd::forces(&self.params, &self.grid, st, &mut w, self.step)
+        sdpd::forces(&self.params, &self.grid, st, &mut w, self.step, &mut Serial)
     }
 
     fn current(&self) -> State<'_> {
@@ -372,7 +373,7 @@ impl<'a> Sim<'a> {
     /// Recompute densities (and the cell list) for the current positions.
     pub(crate) fn refresh_density(&mut self) -> Result<(), crate::StepError> {
         let (st, mut w) = self.s.split(self.n, self.nb, Eval::CurrentScratch);
-        sdpd::density(&self.params, &self.grid, st, &mut w, self.step)
+        sdpd::density(&self.params, &self.grid, st, &mut w, self.step, &mut Serial)
     }
 
     /// The parameters.

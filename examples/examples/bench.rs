@@ -6,13 +6,15 @@
 //! ```
 //!
 //! `--case` (repeatable) runs only the named rows: `er`, `kt0`, `chains`, `rpf`,
-//! `full`, `central`; `--list` prints the keys.
+//! `full`, `central`; `--list` prints the keys. `--threads N` runs the pair passes
+//! on N worker threads (`sdpd_cli::parallel::Threads`; same trajectory).
 
 use sdpd::noise::NoiseVariant;
 use sdpd::scene::{Lattice, Placement};
 use sdpd::storage::BYTES_PER_PARTICLE;
 use sdpd::{BodyForce, Config, Params};
 use sdpd_cli::HeapStore;
+use sdpd_cli::parallel::Threads;
 use std::time::Instant;
 
 struct Row {
@@ -30,6 +32,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut cases: Vec<String> = Vec::new();
     let mut list = false;
+    let mut threads = 1usize;
     let mut i = 0;
     while i < args.len() {
         let value = || args.get(i + 1).cloned().unwrap_or_default();
@@ -37,6 +40,7 @@ fn main() {
             "--steps" => steps = value().parse().expect("--steps N"),
             "--n" => n = value().parse().expect("--n SITES"),
             "--case" => cases.push(value()),
+            "--threads" => threads = value().parse().expect("--threads N"),
             "--list" => {
                 list = true;
                 i += 1;
@@ -114,9 +118,10 @@ fn main() {
         .filter(|r| cases.is_empty() || cases.iter().any(|c| c == r.key))
         .collect();
     println!(
-        "sdpd {} core benchmark: {n}^3 = {} particles, Lucy h = 2.7 dx, {steps} steps per row, precision {}",
+        "sdpd {} core benchmark: {n}^3 = {} particles, Lucy h = 2.7 dx, {steps} steps per row, {} thread(s), precision {}",
         sdpd::VERSION,
         n as u64 * n as u64 * n as u64,
+        Threads::new(threads).count(),
         if std::mem::size_of::<sdpd::Real>() == 4 {
             "f32"
         } else {
@@ -150,9 +155,10 @@ fn main() {
         let mut sim = lattice
             .build(params, store.slices(), cfg.kt)
             .expect("scene");
-        sim.run(2).expect("warm-up");
+        let mut runner = Threads::new(threads);
+        sim.run_with(2, &mut runner).expect("warm-up");
         let t = Instant::now();
-        sim.run(steps).expect("run");
+        sim.run_with(steps, &mut runner).expect("run");
         let s = t.elapsed().as_secs_f64();
         let rate = sim.len() as f64 * steps as f64 / s;
         println!(

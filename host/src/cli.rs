@@ -114,6 +114,14 @@ struct OutArgs {
     print_hash: bool,
 }
 
+#[derive(Args, Debug, Clone, Copy)]
+struct ExecArgs {
+    /// Worker threads of the pair passes (0: one per core). The trajectory, trace and
+    /// checkpoints are bit-identical for every count.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    threads: usize,
+}
+
 #[derive(Args, Debug)]
 struct RunArgs {
     /// Scene file or preset name [default: default].
@@ -122,6 +130,8 @@ struct RunArgs {
     scene_args: SceneArgs,
     #[command(flatten)]
     out: OutArgs,
+    #[command(flatten)]
+    exec: ExecArgs,
 }
 
 #[derive(Args, Debug)]
@@ -162,6 +172,8 @@ struct ResumeArgs {
     scene: Option<String>,
     #[command(flatten)]
     out: OutArgs,
+    #[command(flatten)]
+    exec: ExecArgs,
 }
 
 fn preset_names() -> String {
@@ -288,6 +300,7 @@ fn cmd_run(a: &RunArgs) -> Result<()> {
         scene_hash: physics_hash(&spec),
         until: spec.steps,
         resumed_from: None,
+        threads: crate::parallel::Threads::new(a.exec.threads),
     };
     run::run(&mut sim, &job, &out).map(|_| ())
 }
@@ -362,6 +375,7 @@ fn cmd_resume(a: &ResumeArgs) -> Result<()> {
         scene_hash: hash,
         until,
         resumed_from: Some(format!("{name} at step {}", ck.step)),
+        threads: crate::parallel::Threads::new(a.exec.threads),
     };
     run::run(&mut sim, &job, &out).map(|_| ())
 }

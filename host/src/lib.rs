@@ -9,6 +9,7 @@ pub mod error;
 pub mod export;
 pub mod inspect;
 pub mod keys;
+pub mod parallel;
 pub mod progress;
 pub mod render;
 pub mod run;

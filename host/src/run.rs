@@ -51,6 +51,8 @@ pub struct Job<'s> {
     pub until: u64,
     /// Checkpoint resumed from.
     pub resumed_from: Option<String>,
+    /// Worker threads of the pair passes (the trajectory is the same for any count).
+    pub threads: crate::parallel::Threads,
 }
 
 fn due(every: u64, step: u64) -> bool {
@@ -92,6 +94,7 @@ fn suggestion(sim: &Sim<'_>, e: &StepError) -> String {
 /// trace and a checkpoint of the last good state are written.
 pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
     let spec = job.spec;
+    let mut threads = job.threads;
     let o = spec.output;
     let meta = Meta {
         scene_toml: job.scene_toml.to_string(),
@@ -132,7 +135,7 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
             interrupted = true;
             break;
         }
-        if let Err(e) = sim.step() {
+        if let Err(e) = sim.step_with(&mut threads) {
             failure = Some(e);
             break;
         }
