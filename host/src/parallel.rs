@@ -5,8 +5,9 @@
 //! pair, which only reads the state, and the application of each pair's value to
 //! its two particles, whose order fixes the floating-point sums ([`sdpd::exec`]).
 //! [`Threads`] cuts the cell grid into a fixed sequence of chunks (consecutive cell
-//! ranges), lets worker threads compute the pairs of the chunks into buffers, and
-//! applies the buffers on the calling thread strictly in chunk order, so every sum
+//! ranges), lets `threads - 1` worker threads and the calling thread compute the
+//! pairs of the chunks into buffers, and applies the buffers on the calling thread
+//! strictly in chunk order, so every sum
 //! is formed in the serial order. The thread count changes who computes a pair,
 //! never the order of any addition. At most `4 x threads` chunk buffers are in
 //! flight, so the extra memory does not grow with the particle count.
@@ -21,7 +22,8 @@ const CHUNKS_PER_THREAD: usize = 16;
 /// Chunk buffers in flight per worker thread.
 const WINDOW_PER_THREAD: usize = 4;
 
-/// Runs pair passes on `threads` worker threads (1: on the calling thread).
+/// Runs pair passes on `threads` threads: the calling thread and `threads - 1`
+/// workers (1: all on the calling thread, as the serial step).
 #[derive(Clone, Copy, Debug)]
 pub struct Threads {
     threads: usize,
@@ -63,10 +65,19 @@ impl Runner for Threads {
         let moved = Condvar::new();
         let spare: Mutex<Vec<Buffer<P::Value>>> = Mutex::new(Vec::new());
         let (tx, rx) = mpsc::channel::<(usize, Buffer<P::Value>)>();
+        let compute = |k: usize| {
+            let mut buf = spare.lock().expect("lock").pop().unwrap_or_default();
+            buf.clear();
+            pass.visit(bound(k)..bound(k + 1), |i, j, v| buf.push((i, j, v)));
+            buf
+        };
         std::thread::scope(|s| {
-            for _ in 0..t {
+            // The calling thread is one of the `t`: it applies, and computes chunks
+            // itself whenever the next one to apply is not ready.
+            for _ in 1..t {
                 let tx = tx.clone();
-                let (next_ticket, applied, moved, spare) = (&next_ticket, &applied, &moved, &spare);
+                let (next_ticket, applied, moved) = (&next_ticket, &applied, &moved);
+                let compute = &compute;
                 s.spawn(move || {
                     loop {
                         let k = next_ticket.fetch_add(1, Ordering::Relaxed);
@@ -79,10 +90,7 @@ impl Runner for Threads {
                                 done = moved.wait(done).expect("lock");
                             }
                         }
-                        let mut buf = spare.lock().expect("lock").pop().unwrap_or_default();
-                        buf.clear();
-                        pass.visit(bound(k)..bound(k + 1), |i, j, v| buf.push((i, j, v)));
-                        if tx.send((k, buf)).is_err() {
+                        if tx.send((k, compute(k))).is_err() {
                             break;
                         }
                     }
@@ -92,18 +100,29 @@ impl Runner for Threads {
             let mut pending: BTreeMap<usize, Buffer<P::Value>> = BTreeMap::new();
             let mut next = 0usize;
             while next < chunks {
-                let buf = match pending.remove(&next) {
-                    Some(b) => b,
-                    None => match rx.recv() {
-                        Ok((k, b)) if k == next => b,
+                let Some(buf) = pending.remove(&next) else {
+                    match rx.try_recv() {
                         Ok((k, b)) => {
                             pending.insert(k, b);
-                            continue;
                         }
-                        // Every worker ended early: a worker panicked, which the
-                        // scope re-raises.
-                        Err(_) => break,
-                    },
+                        Err(_) => {
+                            let k = next_ticket.fetch_add(1, Ordering::Relaxed);
+                            if k < chunks {
+                                pending.insert(k, compute(k));
+                            } else {
+                                // Every chunk is taken and the next is still being
+                                // computed: wait for it. An error means every worker
+                                // ended early: one panicked, which the scope re-raises.
+                                match rx.recv() {
+                                    Ok((k, b)) => {
+                                        pending.insert(k, b);
+                                    }
+                                    Err(_) => break,
+                                }
+                            }
+                        }
+                    }
+                    continue;
                 };
                 for &(i, j, v) in &buf {
                     apply(i, j, v);
