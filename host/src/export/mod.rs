@@ -1,6 +1,17 @@
 //! `sdpd export`: a scene as the input of another engine.
+//!
+//! The particles, kinds, masses, velocities, densities and bonds come from the core's
+//! own scene builder (the same `Sim` that `sdpd run` starts from); this module only
+//! writes them in the other engine's formats and refuses what that engine cannot
+//! express exactly.
 
+pub mod lammps;
+pub mod profiles;
+
+use crate::HeapStore;
 use crate::error::{Failure, Result};
+use crate::scenefile::parse_set;
+use crate::setup;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -14,9 +25,56 @@ pub struct ExportArgs {
     /// Output folder.
     #[arg(short, long, value_name = "DIR")]
     pub out: PathBuf,
+    /// Override a scene key, typed like the file: --set fluid.kt=0.5 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Number of steps of the exported run (overrides `steps`).
+    #[arg(long)]
+    pub steps: Option<u64>,
+    /// Also write sdpd's total force on each particle of the exported state
+    /// (`forces.sdpd.txt`: id fx fy fz), to check the mapping against LAMMPS's `run 0`.
+    #[arg(long)]
+    pub with_forces: bool,
 }
 
 /// Run `sdpd export`.
-pub fn cmd_export(_a: &ExportArgs) -> Result<()> {
-    Err(Failure::input("export: not built yet".to_string()))
+pub fn cmd_export(a: &ExportArgs) -> Result<()> {
+    if a.engine != "lammps" {
+        return Err(Failure::input(format!(
+            "export engine `{}`: allowed lammps",
+            a.engine
+        )));
+    }
+    let mut sets = Vec::new();
+    for s in &a.set {
+        sets.push(parse_set(s)?);
+    }
+    if let Some(n) = a.steps {
+        let v = i64::try_from(n)
+            .map_err(|_| Failure::input(format!("--steps {n}: allowed 0 to {}", i64::MAX)))?;
+        sets.push(("steps".to_string(), toml::Value::Integer(v)));
+    }
+    let (spec, src, sizes) = crate::cli::load(&a.scene, &sets)?;
+    let mut store = HeapStore::new(sizes);
+    let sim = setup::build(&spec, &src, &mut store)?;
+    lammps::check(&spec, &src, &sim)?;
+    let mut files = lammps::write(&spec, &sim, &a.out)?;
+    if a.with_forces {
+        files.push(lammps::write_forces(&sim, &a.out)?);
+    }
+    println!(
+        "exported {} ({} particles, {} bonds) for LAMMPS into {}:",
+        spec.name,
+        sim.len(),
+        sim.bonds().len(),
+        a.out.display()
+    );
+    for f in &files {
+        println!("  {}", f.display());
+    }
+    println!(
+        "run: cd {} && mpirun -np N lmp -in in.lmp   (see README.txt)",
+        a.out.display()
+    );
+    Ok(())
 }
