@@ -1,0 +1,102 @@
+#!/usr/bin/env bash
+# sdpd against LAMMPS on one exported scene (docs/lammps.md):
+#  1. installs PyPI's lammps and the mpich wheel it links against into tests/ci/.venv
+#     (idempotent; lmp finds libmpi.so.12 through LD_LIBRARY_PATH = the venv's lib);
+#  2. exactness of the mapping: the chain-3d preset (a FENE chain in solvent) in
+#     reverse-Poiseuille flow at kT = 1e-30, exported with sdpd's forces; LAMMPS's
+#     `run 0` forces on the same state (1 and 2 ranks) must agree to 1e-9 relative
+#     (tests/ci/lammps_forces.py);
+#  3. `sdpd export lammps` of tests/ci/lammps/rpf-small.toml (3D reverse-Poiseuille
+#     solvent, 9 x 20 x 9 = 1620 particles, kT = 0.1, 2400 steps);
+#  4. runs it in LAMMPS serially and, where the venv has mpirun, on 2 MPI ranks;
+#  5. runs the same scene with `sdpd run` (trace with /profiles);
+#  6. compares the time-averaged velocity profiles (tests/ci/lammps_compare.py: the
+#     tolerance and the Newtonian yardstick are derived there and in docs/lammps.md).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+root=$(pwd)
+LAMMPS_VERSION="${LAMMPS_VERSION:-2025.7.22.4.0}"
+MPICH_VERSION="${MPICH_VERSION:-5.0.2}"
+
+venv=tests/ci/.venv
+if [ ! -x "$venv/bin/python" ]; then
+  python3 -m venv "$venv"
+fi
+if ! "$venv/bin/python" - "$LAMMPS_VERSION" "$MPICH_VERSION" <<'PY' 2>/dev/null; then
+import sys
+from importlib import metadata
+sys.exit(0 if metadata.version("lammps") == sys.argv[1]
+         and metadata.version("mpich") == sys.argv[2]
+         and metadata.version("mcap") else 1)
+PY
+  "$venv/bin/pip" install -q --disable-pip-version-check -r tests/ci/requirements.txt \
+    "lammps==$LAMMPS_VERSION" "mpich==$MPICH_VERSION"
+fi
+py="$root/$venv/bin/python"
+lmp="$("$py" -c 'import os, lammps; print(os.path.join(os.path.dirname(lammps.__file__), "lmp"))')"
+[ -x "$lmp" ] || { echo "suite-lammps: no lmp executable at $lmp" >&2; exit 1; }
+export LD_LIBRARY_PATH="$root/$venv/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+export OMP_NUM_THREADS=1
+
+cargo build --quiet --release --locked -p sdpd-cli
+sdpd="${CARGO_TARGET_DIR:-$root/target}/release/sdpd"
+scene="$root/tests/ci/lammps/rpf-small.toml"
+
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+have_mpirun=0
+[ -x "$venv/bin/mpirun" ] && have_mpirun=1
+
+echo "-- forces on the exported state: sdpd against LAMMPS run 0 (chain-3d, kT = 1e-30)"
+"$sdpd" export lammps chain-3d -o "$work/forces" --with-forces --set fluid.kt=1e-30 \
+  --set 'body.kind="reverse-poiseuille"' --set body.g=0.05 >/dev/null
+(
+  cd "$work/forces"
+  sed 's/^run .*/dump sdpd_f all custom 1 forces.lammps.txt id fx fy fz\ndump_modify sdpd_f sort id format float %.17g\nrun 0/' \
+    in.lmp >check.lmp
+  grep -q '^run 0$' check.lmp
+  "$lmp" -in check.lmp -nocite -screen none -log log.lammps || { tail -n 20 log.lammps >&2; exit 1; }
+  echo "   1 rank:"
+  "$py" "$root/tests/ci/lammps_forces.py" forces.sdpd.txt forces.lammps.txt data.lmp
+  if [ "$have_mpirun" = 1 ]; then
+    rm forces.lammps.txt
+    "$root/$venv/bin/mpirun" -np 2 "$lmp" -in check.lmp -nocite -screen none -log log2.lammps ||
+      { tail -n 20 log2.lammps >&2; exit 1; }
+    echo "   2 ranks:"
+    "$py" "$root/tests/ci/lammps_forces.py" forces.sdpd.txt forces.lammps.txt data.lmp
+  fi
+)
+
+echo "-- sdpd export lammps $scene"
+"$sdpd" export lammps "$scene" -o "$work/serial"
+cp -r "$work/serial" "$work/mpi2"
+
+echo "-- LAMMPS, 1 rank"
+start=$(date +%s)
+(cd "$work/serial" && "$lmp" -in in.lmp -nocite -screen none -log log.lammps) ||
+  { tail -n 20 "$work/serial/log.lammps" >&2; exit 1; }
+echo "   took $(( $(date +%s) - start )) s"
+if grep -q WARNING "$work/serial/log.lammps"; then grep WARNING "$work/serial/log.lammps" | sort | uniq -c; fi
+
+runs=("serial=$work/serial/profiles.txt")
+if [ "$have_mpirun" = 1 ]; then
+  echo "-- LAMMPS, 2 MPI ranks"
+  start=$(date +%s)
+  (cd "$work/mpi2" && "$root/$venv/bin/mpirun" -np 2 "$lmp" -in in.lmp -nocite -screen none -log log.lammps) ||
+    { tail -n 20 "$work/mpi2/log.lammps" >&2; exit 1; }
+  echo "   took $(( $(date +%s) - start )) s"
+  grep -q "on 2 procs" "$work/mpi2/log.lammps"
+  runs+=("mpi2=$work/mpi2/profiles.txt")
+else
+  echo "-- no mpirun in $venv: the 2-rank run is skipped"
+fi
+
+echo "-- sdpd run"
+start=$(date +%s)
+"$sdpd" run "$scene" --out "$work/sdpd.mcap" --quiet
+echo "   took $(( $(date +%s) - start )) s"
+
+echo "-- time-averaged velocity profiles"
+"$py" tests/ci/lammps_compare.py "$scene" "$work/sdpd.mcap" "${runs[@]}"
+echo "suite-lammps passed"
