@@ -464,8 +464,9 @@ pub fn readme(spec: &Spec, sim: &Sim<'_>) -> String {
   profiles.txt written by the run: LAMMPS fix ave/chunk blocks, one per sample
                (`step chunks total`, then `chunk y count vx density rho` per slab)
 
-Run (LAMMPS with DPD-SMOOTH, SPH and MOLECULE; `pip install lammps mpich` provides
-lmp and mpirun, and lmp then needs the venv's lib folder on LD_LIBRARY_PATH):
+Run (LAMMPS with DPD-SMOOTH, SPH and MOLECULE; in a Python venv,
+`pip install lammps==2025.7.22.4.0 mpich==5.0.2` provides lmp and mpirun, and lmp
+then needs the venv's lib folder on LD_LIBRARY_PATH for libmpi.so.12):
 
   mpirun -np N lmp -in in.lmp
   mpirun -np N lmp -in in.lmp -var steps 100000 -var density cont -var seed 7
