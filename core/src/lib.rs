@@ -51,6 +51,7 @@ pub mod preset;
 pub mod scene;
 pub mod sdpd;
 pub mod sim;
+pub mod stats;
 pub mod storage;
 mod ziggurat;
 

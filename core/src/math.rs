@@ -43,6 +43,17 @@ pub fn sqrt(x: Real) -> Real {
     }
 }
 
+/// Square root in double precision, whatever `Real` is (for statistics that
+/// accumulate in `f64`).
+///
+/// ```
+/// assert_eq!(sdpd::math::sqrt_f64(2.25), 1.5);
+/// ```
+#[inline(always)]
+pub fn sqrt_f64(x: f64) -> f64 {
+    libm::sqrt(x)
+}
+
 /// Largest integer value not greater than `x`.
 #[inline(always)]
 pub fn floor(x: Real) -> Real {

@@ -113,6 +113,8 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
     let dt = spec.config.dt;
     let mut warned = false;
     let mut checkpoints = 0u64;
+    // The kinetic temperature of every observation, for the summary's time average.
+    let mut temperature = sdpd::stats::BlockAverage::<64>::new();
 
     let record =
         |trace: &mut Trace, sim: &Sim<'_>, frame: bool, obs: bool| -> Result<Option<Real>> {
@@ -127,6 +129,7 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
 
     if let Some(t) = record(&mut trace, sim, o.frames_every > 0, o.observe_every > 0)? {
         progress.temperature(t as f64);
+        temperature.push(t as f64);
     }
     let mut failure: Option<StepError> = None;
     let mut interrupted = false;
@@ -143,6 +146,7 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
         let obs = due(o.observe_every, s);
         if let Some(t) = record(&mut trace, sim, due(o.frames_every, s), obs)? {
             progress.temperature(t as f64);
+            temperature.push(t as f64);
             let (name, lim) = current_limits(sim).binding();
             if dt > lim && !warned {
                 warned = true;
@@ -219,6 +223,15 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
             "checkpoint {} at step {last} ({checkpoints} written)",
             out.checkpoint.display()
         );
+        if let (Some(mean), Some(err)) = (temperature.mean(), temperature.error()) {
+            println!(
+                "kinetic temperature {} +- {} (mean of {} observations, block-averaged error; set kT = {})",
+                crate::render::short(mean),
+                crate::render::short(format!("{err:.1e}").parse().unwrap_or(err)),
+                temperature.count(),
+                real(spec.config.kt)
+            );
+        }
     }
     if out.print_hash {
         println!("state-hash: 0x{hash:016x}");
