@@ -442,6 +442,8 @@ fn cmd_check(a: &CheckArgs) -> Result<()> {
         fmt_limit(blim),
         dt / blim,
     );
+    let (map_line, map_warnings) = crate::stability::report(c.dim, c.noise, c.kernel, &limits, dt);
+    println!("stability  {map_line}");
     println!(
         "memory     {} ({} of core storage, Sizes::bytes)",
         bytes(memory_needed(&sizes)),
@@ -462,6 +464,7 @@ fn cmd_check(a: &CheckArgs) -> Result<()> {
             fmt_limit(blim)
         ));
     }
+    warnings.extend(map_warnings);
     if accelerates(&spec) {
         warnings.push(
             "a constant body force accelerates the whole box: the sound limit shrinks as |v| grows"

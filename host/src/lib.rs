@@ -15,6 +15,7 @@ pub mod run;
 pub mod scenefile;
 pub mod setup;
 pub mod source;
+pub mod stability;
 pub mod trace;
 
 use sdpd::{Real, Sizes, Slices, Vec3, fene::Bond, storage::Chain};

@@ -64,19 +64,38 @@ pub fn probe_outputs(out: &Outputs) -> Result<()> {
 }
 
 fn suggestion(sim: &Sim<'_>, e: &StepError) -> String {
-    let dt = sim.params().config().dt;
-    let (name, lim) = current_limits(sim).binding();
+    let c = sim.params().config();
+    let dt = c.dt;
+    let limits = current_limits(sim);
+    let (name, lim) = limits.binding();
+    // The stability map's safe step for the last good state, when it is below the
+    // one that failed.
+    let rs = crate::stability::readings(c.dim, c.noise, c.kernel, &limits, dt);
+    let (map_dt, note) = match crate::stability::safe_dt(&rs) {
+        Some((s, r)) if s < dt as f64 && s <= lim as f64 => (
+            Some(s),
+            format!(
+                " (0.8 of the stability map's edge of the {} limit for {}D, {}, {}: {} x it)",
+                r.limit,
+                c.dim,
+                c.noise.name(),
+                c.kernel.name(),
+                crate::stability::num(r.edge.map_or(0.0, |e| e.bounded_up_to))
+            ),
+        ),
+        _ => (None, String::new()),
+    };
     let fix = if dt > lim {
+        let want = map_dt.unwrap_or(0.5 * lim as f64);
         format!(
-            "time.dt = {} is above the binding {name} limit {lim:.3e} of the last good state: rerun with --set time.dt={:.3e} (or a smaller time.dt_fraction)",
+            "time.dt = {} is above the binding {name} limit {lim:.3e} of the last good state: rerun with --set time.dt={want:.3e}{note} (or a smaller time.dt_fraction)",
             real(dt),
-            0.5 * lim
         )
     } else {
+        let want = map_dt.unwrap_or(0.5 * dt as f64);
         format!(
-            "the binding limit of the last good state is {name} {lim:.3e} (time.dt = {}): rerun with a smaller step, e.g. --set time.dt={:.3e}",
+            "the binding limit of the last good state is {name} {lim:.3e} (time.dt = {}): rerun with a smaller step, e.g. --set time.dt={want:.3e}{note}",
             real(dt),
-            0.5 * dt
         )
     };
     match e {
