@@ -271,10 +271,19 @@ fn check_distinct(out: &Outputs) -> Result<()> {
     Ok(())
 }
 
+/// Print (stderr) the warning of an accuracy preset whose precision or maths backend
+/// this binary lacks.
+fn warn_build(spec: &Spec) {
+    if let Some(w) = spec.accuracy.and_then(|a| a.build_warning()) {
+        eprintln!("warning: {w}");
+    }
+}
+
 fn cmd_run(a: &RunArgs) -> Result<()> {
     let arg = a.scene.as_deref().unwrap_or("default");
     let sets = sets(&a.scene_args, Some(&a.out))?;
     let (spec, src, sizes) = load(arg, &sets)?;
+    warn_build(&spec);
     let out = outputs(&a.out, default_trace(&spec.name));
     check_distinct(&out)?;
     let mut store = HeapStore::new(sizes);
@@ -303,6 +312,7 @@ fn cmd_resume(a: &ResumeArgs) -> Result<()> {
             "checkpoint {name}: its scene has no explicit time.dt: allowed checkpoints written by sdpd run"
         )));
     }
+    warn_build(&spec);
     let hash = physics_hash(&spec);
     if hash != ck.scene_hash {
         return Err(Failure::input(format!(
@@ -444,6 +454,15 @@ fn cmd_check(a: &CheckArgs) -> Result<()> {
     );
     let (map_line, map_warnings) = crate::stability::report(c.dim, c.noise, c.kernel, &limits, dt);
     println!("stability  {map_line}");
+    if let Some(acc) = spec.accuracy {
+        let dep = crate::accuracy::departures(acc, c, dt as f64 / blim as f64);
+        let follows = if dep.is_empty() {
+            "the scene follows it".to_string()
+        } else {
+            format!("keys given in the scene win: {}", dep.join(", "))
+        };
+        println!("accuracy   {} ({}); {follows}", acc.name, acc.describe());
+    }
     println!(
         "memory     {} ({} of core storage, Sizes::bytes)",
         bytes(memory_needed(&sizes)),
@@ -465,6 +484,7 @@ fn cmd_check(a: &CheckArgs) -> Result<()> {
         ));
     }
     warnings.extend(map_warnings);
+    warnings.extend(spec.accuracy.and_then(|a| a.build_warning()));
     if accelerates(&spec) {
         warnings.push(
             "a constant body force accelerates the whole box: the sound limit shrinks as |v| grows"

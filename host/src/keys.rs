@@ -71,6 +71,13 @@ pub const KEYS: &[Key] = &[
         "seed of every random stream (jitter, velocities, noise)",
     ),
     key(
+        "accuracy",
+        "string",
+        "-",
+        "(the presets of docs/tradeoffs.md, see `allowed_values`; optional)",
+        "accuracy preset: sets noise.normals, time.dt_fraction, noise.variant, kernel.kind and kernel.support where the file leaves them out (keys given win); warns when the build lacks its precision or maths features",
+    ),
+    key(
         "box.n",
         "array of 3 integers",
         "-",
@@ -118,14 +125,14 @@ pub const KEYS: &[Key] = &[
         "string",
         "-",
         "(the core's names, see `allowed_values`)",
-        "smoothing kernel",
+        "smoothing kernel (optional with accuracy)",
     ),
     key(
         "kernel.support",
         "float",
         "L",
         "> 0, and every box length n * dx >= 3 * support",
-        "kernel support radius h (quintic: 3 h_s)",
+        "kernel support radius h (quintic: 3 h_s); optional with accuracy and its kernel (2.7 dx)",
     ),
     key(
         "eos.p0",
@@ -175,14 +182,14 @@ pub const KEYS: &[Key] = &[
         "string",
         "-",
         "(the core's names, see `allowed_values`)",
-        "thermal-noise scheme (PHYSICS.md section 3)",
+        "thermal-noise scheme (PHYSICS.md section 3); optional with accuracy",
     ),
     key(
         "noise.normals",
         "string",
         "-",
         "(the core's names, see `allowed_values`)",
-        "how normal deviates are made",
+        "how normal deviates are made; optional with accuracy",
     ),
     key(
         "body.kind",
@@ -245,7 +252,7 @@ pub const KEYS: &[Key] = &[
         "float",
         "-",
         "0 < dt_fraction <= 1; give dt or dt_fraction, not both",
-        "time step as a fraction of the binding limit at the start",
+        "time step as a fraction of the binding limit at the start; with accuracy and neither dt nor dt_fraction, the preset's",
     ),
     key(
         "time.lambda",
@@ -308,6 +315,7 @@ pub fn choices(path: &str) -> Option<String> {
         "kernel.kind" => Some(quoted(KernelKind::ALL.iter().map(|k| k.name()))),
         "noise.variant" => Some(quoted(NoiseVariant::ALL.iter().map(|k| k.name()))),
         "noise.normals" => Some(quoted(NormalMethod::ALL.iter().map(|k| k.name()))),
+        "accuracy" => Some(quoted(crate::accuracy::PRESETS.iter().map(|p| p.name))),
         _ => None,
     }
 }

@@ -2,6 +2,7 @@
 //! traces, checkpoints and the `sdpd` command line. No physics lives here: every
 //! force, integrator, scene builder and observable comes from the core.
 
+pub mod accuracy;
 pub mod analyze;
 pub mod checkpoint;
 pub mod cli;

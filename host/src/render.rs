@@ -89,6 +89,23 @@ fn render(spec: &Spec, physics_only: bool) -> String {
         );
     }
     d.kv("seed", c.seed.to_string(), "seed of every random stream");
+    if !physics_only {
+        match spec.accuracy {
+            Some(a) => d.kv(
+                "accuracy",
+                s(a.name),
+                &format!(
+                    "optional, {}: fills unset numerics, keys given win",
+                    choices("accuracy")
+                ),
+            ),
+            None => d.comment(&format!(
+                "{:<26} # optional: {} (docs/tradeoffs.md)",
+                "accuracy = \"balanced\"",
+                choices("accuracy")
+            )),
+        }
+    }
 
     d.table("box");
     d.kv(

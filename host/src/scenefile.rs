@@ -2,6 +2,7 @@
 //! rejected and errors that carry line and column, validated into a [`Spec`] that
 //! maps one to one onto the core's `Config`, `scene::Lattice` and step count.
 
+use crate::accuracy::{self, Accuracy};
 use crate::error::{Failure, Result};
 use crate::keys;
 pub use crate::source::{Source, file_key, param_failure};
@@ -71,6 +72,8 @@ pub struct Spec {
     pub dt_rule: DtRule,
     /// The sound speed, when the file gave `eos.c` instead of `eos.p0`.
     pub eos_c: Option<Real>,
+    /// The accuracy preset the file names (`accuracy = "..."`), if any.
+    pub accuracy: Option<&'static Accuracy>,
 }
 
 impl Spec {
@@ -86,6 +89,7 @@ impl Spec {
             output: Output::for_steps(s.steps, s.lattice.n[1]),
             dt_rule: DtRule::Explicit,
             eos_c: None,
+            accuracy: None,
         }
     }
 
@@ -114,12 +118,15 @@ struct File {
     dim: u8,
     steps: u64,
     seed: u64,
+    accuracy: Option<String>,
     #[serde(rename = "box")]
     lattice: BoxT,
     particles: Particles,
+    #[serde(default)]
     kernel: KernelT,
     eos: EosT,
     fluid: Fluid,
+    #[serde(default)]
     noise: NoiseT,
     body: Body,
     chains: Chains,
@@ -144,11 +151,11 @@ struct Particles {
     bead_kind: u8,
 }
 
-#[derive(Deserialize)]
+#[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 struct KernelT {
-    kind: String,
-    support: f64,
+    kind: Option<String>,
+    support: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -168,11 +175,11 @@ struct Fluid {
     kt: f64,
 }
 
-#[derive(Deserialize)]
+#[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 struct NoiseT {
-    variant: String,
-    normals: String,
+    variant: Option<String>,
+    normals: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -235,6 +242,20 @@ pub fn parse_set(kv: &str) -> Result<(String, toml::Value)> {
 }
 
 fn set_in(table: &mut toml::Table, key: &str, value: toml::Value) {
+    if key == "accuracy" {
+        // Naming a preset on the command line lets it set the run-time choices:
+        // the file's normal method and time step give way (noise variant and kernel
+        // stay as the file gives them).
+        for (t, k) in [
+            ("noise", "normals"),
+            ("time", "dt"),
+            ("time", "dt_fraction"),
+        ] {
+            if let Some(toml::Value::Table(sub)) = table.get_mut(t) {
+                sub.remove(k);
+            }
+        }
+    }
     let mut parts: Vec<&str> = key.split('.').collect();
     let last = parts.pop().unwrap_or(key);
     let mut t = table;
@@ -431,14 +452,40 @@ fn validate(f: File, src: &Source) -> Result<Spec> {
             ));
         }
     }
-    let kernel = choose(
-        src,
-        "kernel.kind",
-        &f.kernel.kind,
-        &KernelKind::ALL,
-        KernelKind::name,
-    )?;
-    let support = finite(src, "kernel.support", f.kernel.support)?;
+    let acc = match &f.accuracy {
+        None => None,
+        Some(name) => Some(accuracy::find(name).ok_or_else(|| {
+            src.bad(
+                "accuracy",
+                format!(
+                    "accuracy = \"{name}\" is unknown: {}",
+                    keys::allowed("accuracy")
+                ),
+            )
+        })?),
+    };
+    let kernel = match (&f.kernel.kind, acc) {
+        (Some(k), _) => choose(src, "kernel.kind", k, &KernelKind::ALL, KernelKind::name)?,
+        (None, Some(a)) => a.kernel,
+        (None, None) => return Err(missing(src, "kernel.kind")),
+    };
+    let support = match (f.kernel.support, acc) {
+        (Some(h), _) => finite(src, "kernel.support", h)?,
+        (None, Some(a)) if a.kernel == kernel => a.support_dx * dx,
+        (None, Some(a)) => {
+            return Err(src.bad(
+                "kernel.support",
+                format!(
+                    "kernel.support is missing: accuracy = \"{}\" sets it only for its own kernel ({}), not for kernel.kind = \"{}\": {}",
+                    a.name,
+                    a.kernel.name(),
+                    kernel.name(),
+                    keys::allowed("kernel.support")
+                ),
+            ));
+        }
+        (None, None) => return Err(missing(src, "kernel.support")),
+    };
     let rho0 = finite(src, "eos.rho0", f.eos.rho0)?;
     let gamma = finite(src, "eos.gamma", f.eos.gamma)?;
     let (p0, eos_c) = match (f.eos.p0, f.eos.c) {
@@ -464,20 +511,28 @@ fn validate(f: File, src: &Source) -> Result<Spec> {
         }
     };
     let b = finite(src, "eos.b", f.eos.b)?;
-    let noise = choose(
-        src,
-        "noise.variant",
-        &f.noise.variant,
-        &NoiseVariant::ALL,
-        NoiseVariant::name,
-    )?;
-    let normals = choose(
-        src,
-        "noise.normals",
-        &f.noise.normals,
-        &NormalMethod::ALL,
-        NormalMethod::name,
-    )?;
+    let noise = match (&f.noise.variant, acc) {
+        (Some(v), _) => choose(
+            src,
+            "noise.variant",
+            v,
+            &NoiseVariant::ALL,
+            NoiseVariant::name,
+        )?,
+        (None, Some(a)) => a.noise,
+        (None, None) => return Err(missing(src, "noise.variant")),
+    };
+    let normals = match (&f.noise.normals, acc) {
+        (Some(v), _) => choose(
+            src,
+            "noise.normals",
+            v,
+            &NormalMethod::ALL,
+            NormalMethod::name,
+        )?,
+        (None, Some(a)) => a.normals,
+        (None, None) => return Err(missing(src, "noise.normals")),
+    };
     let body = body_force(src, &f.body)?;
     let placement = choose(
         src,
@@ -486,7 +541,11 @@ fn validate(f: File, src: &Source) -> Result<Spec> {
         &[Placement::Spread, Placement::Packed],
         Placement::name,
     )?;
-    let (dt, dt_rule) = match (f.time.dt, f.time.dt_fraction) {
+    let time_dt = match (f.time.dt, f.time.dt_fraction, acc) {
+        (None, None, Some(a)) => (None, Some(a.dt_fraction as f64)),
+        (dt, fr, _) => (dt, fr),
+    };
+    let (dt, dt_rule) = match time_dt {
         (Some(dt), None) => (finite(src, "time.dt", dt)?, DtRule::Explicit),
         (None, Some(fr)) => {
             let fr = finite(src, "time.dt_fraction", fr)?;
@@ -510,7 +569,7 @@ fn validate(f: File, src: &Source) -> Result<Spec> {
         (None, None) => {
             return Err(src.bad(
                 "time",
-                "time gives neither dt nor dt_fraction: allowed exactly one",
+                "time gives neither dt nor dt_fraction: allowed exactly one (or an accuracy preset, which sets dt_fraction)",
             ));
         }
     };
@@ -581,9 +640,20 @@ fn validate(f: File, src: &Source) -> Result<Spec> {
         },
         dt_rule,
         eos_c,
+        accuracy: acc,
     };
     check_params(&spec, src)?;
     Ok(spec)
+}
+
+fn missing(src: &Source, path: &str) -> Failure {
+    src.bad(
+        path,
+        format!(
+            "{path} is missing: {} (or name an accuracy preset, which sets it)",
+            keys::allowed(path)
+        ),
+    )
 }
 
 fn number(v: &toml::Value) -> Option<f64> {

@@ -329,7 +329,7 @@ pub fn report(
         match r.of_edge() {
             // Strictly inside 20% (with a rounding margin), so that the step
             // suggested as safe is quiet.
-            Some(f) if f > NEAR * (1.0 + 1e-9) => {
+            Some(f) if f > NEAR * (1.0 + 1e-6) => {
                 let where_ = if f > 1.0 {
                     format!("{f:.3} x the measured stable edge (beyond it)")
                 } else {
