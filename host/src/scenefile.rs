@@ -365,7 +365,7 @@ fn validate(f: File, src: &Source) -> Result<Spec> {
         ));
     }
     if f.about.contains('\n') {
-        return Err(src.bad("about", "about must be one line"));
+        return Err(src.bad("about", "about has a line break: allowed any one line"));
     }
     let units = match f.units.as_str() {
         "si" => Units::Si,
@@ -503,11 +503,14 @@ fn validate(f: File, src: &Source) -> Result<Spec> {
         (Some(_), Some(_)) => {
             return Err(src.bad(
                 "eos.c",
-                "eos gives both p0 and c: allowed exactly one of them",
+                "eos.p0 and eos.c are both given: allowed exactly one of them",
             ));
         }
         (None, None) => {
-            return Err(src.bad("eos", "eos gives neither p0 nor c: allowed exactly one"));
+            return Err(src.bad(
+                "eos",
+                "eos.p0 and eos.c are both missing: allowed exactly one",
+            ));
         }
     };
     let b = finite(src, "eos.b", f.eos.b)?;
@@ -563,13 +566,13 @@ fn validate(f: File, src: &Source) -> Result<Spec> {
         (Some(_), Some(_)) => {
             return Err(src.bad(
                 "time.dt_fraction",
-                "time gives both dt and dt_fraction: allowed exactly one",
+                "time.dt and time.dt_fraction are both given: allowed exactly one",
             ));
         }
         (None, None) => {
             return Err(src.bad(
                 "time",
-                "time gives neither dt nor dt_fraction: allowed exactly one (or an accuracy preset, which sets dt_fraction)",
+                "time.dt and time.dt_fraction are both missing: allowed exactly one (or an accuracy preset, which sets dt_fraction)",
             ));
         }
     };

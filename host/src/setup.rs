@@ -57,12 +57,17 @@ pub fn memory_needed(s: &Sizes) -> u128 {
 
 /// The storage sizes of the scene, refused when they exceed [`memory_limit`].
 pub fn sizes(spec: &Spec, src: &Source) -> Result<Sizes> {
+    sizes_within(spec, src, memory_limit())
+}
+
+/// The storage sizes of the scene, refused when they exceed `limit` bytes.
+pub fn sizes_within(spec: &Spec, src: &Source, limit: u64) -> Result<Sizes> {
     let sizes = spec
         .core_scene()
         .sizes()
         .map_err(|e| setup_failure(&e, spec, src))?;
     let need = memory_needed(&sizes);
-    let limit = memory_limit() as u128;
+    let limit = limit as u128;
     if need > limit {
         let n = spec.lattice.n;
         let per =
@@ -154,7 +159,12 @@ pub fn current_limits(sim: &Sim<'_>) -> Limits {
 /// Resolve `dt_fraction` into `config.dt` with a probe build of the initial state,
 /// and return the storage sizes.
 pub fn resolve(spec: &mut Spec, src: &Source) -> Result<Sizes> {
-    let sizes = sizes(spec, src)?;
+    resolve_within(spec, src, memory_limit())
+}
+
+/// [`resolve`] with a memory limit of `limit` bytes instead of [`memory_limit`].
+pub fn resolve_within(spec: &mut Spec, src: &Source, limit: u64) -> Result<Sizes> {
+    let sizes = sizes_within(spec, src, limit)?;
     if let DtRule::Fraction(f) = spec.dt_rule {
         let binding = {
             let mut probe = HeapStore::new(sizes);

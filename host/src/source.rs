@@ -59,6 +59,25 @@ fn path_at(t: &DeTable<'_>, offset: usize, prefix: &str) -> Option<String> {
     None
 }
 
+/// The innermost table whose span contains `offset` (a missing field is reported
+/// at its table).
+fn table_at(t: &DeTable<'_>, offset: usize, prefix: &str) -> Option<String> {
+    for (k, v) in t.iter() {
+        let Some(sub) = v.get_ref().as_table() else {
+            continue;
+        };
+        let path = if prefix.is_empty() {
+            k.get_ref().to_string()
+        } else {
+            format!("{prefix}.{}", k.get_ref())
+        };
+        if v.span().contains(&offset) || k.span().contains(&offset) {
+            return table_at(sub, offset, &path).or(Some(path));
+        }
+    }
+    None
+}
+
 impl Source {
     /// `origin:line:column` of the value at `path` (`box.n[2]` points at the element),
     /// or `origin (from the command line)` for an overridden key.
@@ -101,9 +120,50 @@ impl Source {
             return Failure::input(format!("{}: {msg}", self.origin));
         };
         let (l, c) = line_col(&self.text, span.start);
-        let path = DeTable::parse(&self.text)
-            .ok()
-            .and_then(|d| path_at(d.get_ref(), span.start, ""));
+        let doc = DeTable::parse(&self.text).ok();
+        // `missing field `dx``, reported at its table: name the full key.
+        if let Some(field) = msg
+            .strip_prefix("missing field `")
+            .and_then(|r| r.strip_suffix('`'))
+        {
+            let table = doc
+                .as_ref()
+                .and_then(|d| table_at(d.get_ref(), span.start, ""));
+            // The innermost table around the span that has such a key (a
+            // top-level field is reported at a span inside some table).
+            let mut key = field.to_string();
+            let mut t = table.as_deref();
+            while let Some(tab) = t {
+                let k = format!("{tab}.{field}");
+                if keys::find(&k).is_some() {
+                    key = k;
+                    break;
+                }
+                t = tab.rsplit_once('.').map(|x| x.0);
+            }
+            let allowed = keys::allowed(&key);
+            let sep = if allowed.is_empty() { "" } else { ": " };
+            return Failure::input(format!(
+                "{}:{l}:{c}: {key} is missing{sep}{allowed}",
+                self.origin
+            ));
+        }
+        let mut path = doc.and_then(|d| path_at(d.get_ref(), span.start, ""));
+        // A value of the wrong type may itself be a table (`name = { a = 1 }`): name
+        // the scene key it stands for, not a key inside it.
+        if !msg.starts_with("unknown field")
+            && let Some(p) = &path
+            && keys::find(p).is_none()
+        {
+            let mut parent = p.as_str();
+            while let Some((up, _)) = parent.rsplit_once('.') {
+                parent = up;
+                if keys::find(parent).is_some() {
+                    path = Some(parent.to_string());
+                    break;
+                }
+            }
+        }
         match path {
             Some(p) => {
                 let allowed = keys::allowed(&p);
