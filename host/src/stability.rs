@@ -300,7 +300,7 @@ pub fn report(
     dt: Real,
 ) -> (String, Vec<String>) {
     let rs = readings(dim, noise, kernel, limits, dt);
-    let (bname, _) = limits.binding();
+    let (bname, blim) = limits.binding();
     let case = format!("{dim}D, {}, {}", noise.name(), kernel.name());
     let binding = rs.iter().find(|r| r.limit == bname);
     let line = match binding {
@@ -336,6 +336,12 @@ pub fn report(
                     format!("{f:.3} of the measured stable edge")
                 };
                 let fix = match safe {
+                    // Above the binding limit, a step needs --force: suggest the
+                    // limit itself.
+                    Some((s, by)) if s > blim as f64 => format!(
+                        "a safe time.dt is <= {:.4e} (the binding {bname} limit; {} of the map's {} edge, {s:.4e}, needs --force)",
+                        blim as f64, NEAR, by.limit
+                    ),
                     Some((s, by)) => format!(
                         "a safe time.dt is <= {s:.4e} ({} of the {} edge)",
                         NEAR, by.limit

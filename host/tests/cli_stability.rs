@@ -127,6 +127,13 @@ fn a_step_beyond_the_edge_says_so_under_force() {
     let w = line(&out, "warning    time.dt = ");
     assert!(w.contains("(beyond it) of the sound limit"), "{out}");
     assert!(w.contains("2D, espanol-revenga, lucy"), "{out}");
+    // The map's safe step is above the binding limit here: the limit is suggested.
+    assert!(
+        w.contains(&format!(
+            "a safe time.dt is <= {sound:.4e} (the binding sound limit; 0.8 of the map's "
+        )),
+        "{out}"
+    );
     // Without --force the step above the binding limit is refused, as before.
     let o = sdpd(
         d.path(),
