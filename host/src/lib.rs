@@ -2,6 +2,7 @@
 //! traces, checkpoints and the `sdpd` command line. No physics lives here: every
 //! force, integrator, scene builder and observable comes from the core.
 
+pub mod accuracy;
 pub mod analyze;
 pub mod checkpoint;
 pub mod cli;
@@ -16,6 +17,7 @@ pub mod run;
 pub mod scenefile;
 pub mod setup;
 pub mod source;
+pub mod stability;
 pub mod trace;
 
 use sdpd::{Real, Sizes, Slices, Vec3, fene::Bond, storage::Chain};
