@@ -282,6 +282,34 @@ pub const KEYS: &[Key] = &[
         "1 to 100000",
         "slabs of equal width along y in /profiles",
     ),
+    key(
+        "output.chains",
+        "boolean",
+        "-",
+        "true or false (optional, default false)",
+        "per chain unwrapped centre of mass `com` in /observables",
+    ),
+    key(
+        "output.rouse_modes",
+        "integer",
+        "-",
+        "0 to 1000 (optional, default 0: none)",
+        "Rouse modes X_p, p = 1..P, per chain in /observables (`rouse`)",
+    ),
+    key(
+        "output.structure_factor",
+        "integer",
+        "-",
+        "0 to 1000 (optional, default 0: none)",
+        "wave numbers of the single-chain S(k) per chain in /observables (`k`, `sk`), log-spaced from 2 pi / min(L) to 2 pi / dx",
+    ),
+    key(
+        "output.stress",
+        "boolean",
+        "-",
+        "true or false (optional, default false)",
+        "Irving-Kirkwood tau_xy, N1, N2 per slab in /profiles (one extra force evaluation per observation)",
+    ),
 ];
 
 /// The entry for `path`, ignoring an array index (`particles.masses[1]`).

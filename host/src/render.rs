@@ -233,6 +233,26 @@ fn render(spec: &Spec, physics_only: bool) -> String {
             o.profile_slabs.to_string(),
             "slabs along y in /profiles",
         );
+        d.kv(
+            "chains",
+            o.chains.to_string(),
+            "per chain centre of mass in /observables (optional)",
+        );
+        d.kv(
+            "rouse_modes",
+            o.rouse_modes.to_string(),
+            "Rouse modes X_1..X_P per chain in /observables (optional, 0: none)",
+        );
+        d.kv(
+            "structure_factor",
+            o.structure_factor.to_string(),
+            "wave numbers of S(k) per chain in /observables (optional, 0: none)",
+        );
+        d.kv(
+            "stress",
+            o.stress.to_string(),
+            "tau_xy, N1, N2 per slab in /profiles (optional)",
+        );
     }
     d.out.trim_start().to_string()
 }

@@ -104,7 +104,8 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
         resumed_from: job.resumed_from.clone(),
     };
     probe_outputs(out)?;
-    let mut trace = Trace::create(&out.trace, &meta, o.profile_slabs)?;
+    let ks = o.wave_numbers(&spec.config);
+    let mut trace = Trace::create(&out.trace, &meta, &o, &ks)?;
     let first = sim.step_count();
     let mut progress = Progress::new(out.quiet, first, job.until);
     let dt = spec.config.dt;

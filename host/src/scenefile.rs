@@ -14,6 +14,11 @@ use sdpd::scene::{Lattice, Placement};
 use sdpd::{BodyForce, Config, MAX_KINDS, Real, Vec3};
 use serde::Deserialize;
 
+/// Most Rouse modes per chain in a trace (`output.rouse_modes`).
+pub const MAX_ROUSE_MODES: u32 = 1000;
+/// Most wave numbers of `S(k)` in a trace (`output.structure_factor`).
+pub const MAX_WAVE_NUMBERS: u32 = 1000;
+
 /// How the time step is given.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum DtRule {
@@ -35,6 +40,15 @@ pub struct Output {
     pub checkpoint_every: u64,
     /// Slabs of the `/profiles` along y.
     pub profile_slabs: u32,
+    /// Per chain unwrapped centre of mass in `/observables` (`com`).
+    pub chains: bool,
+    /// Rouse modes `X_p`, `p = 1..=rouse_modes`, per chain in `/observables` (0: none).
+    pub rouse_modes: u32,
+    /// Wave numbers of the single-chain `S(k)` per chain in `/observables` (0: none),
+    /// log-spaced from `2 pi / min(L)` to `2 pi / dx` (see [`Output::wave_numbers`]).
+    pub structure_factor: u32,
+    /// Irving-Kirkwood `tau_xy`, `N1`, `N2` per slab in `/profiles`.
+    pub stress: bool,
 }
 
 impl Output {
@@ -46,7 +60,34 @@ impl Output {
             observe_every: (steps / 400).max(1),
             checkpoint_every: (steps / 4).max(1),
             profile_slabs: (ny / 2).max(1),
+            chains: false,
+            rouse_modes: 0,
+            structure_factor: 0,
+            stress: false,
         }
+    }
+
+    /// The wave numbers of `S(k)`: `structure_factor` values log-spaced from
+    /// `2 pi / min(L)` (the smallest box length over the `dim` axes) to `2 pi / dx`.
+    pub fn wave_numbers(&self, c: &Config) -> Vec<f64> {
+        let n = self.structure_factor as usize;
+        let lmin = c.box_len[..c.dim as usize]
+            .iter()
+            .fold(
+                f64::INFINITY,
+                |a, &l| if (l as f64) < a { l as f64 } else { a },
+            );
+        let tau = 2.0 * std::f64::consts::PI;
+        let (lo, hi) = (tau / lmin, tau / c.dx as f64);
+        (0..n)
+            .map(|i| {
+                if n == 1 {
+                    lo
+                } else {
+                    lo * (hi / lo).powf(i as f64 / (n - 1) as f64)
+                }
+            })
+            .collect()
     }
 }
 
@@ -207,6 +248,14 @@ struct OutputT {
     observe_every: u64,
     checkpoint_every: u64,
     profile_slabs: u32,
+    #[serde(default)]
+    chains: bool,
+    #[serde(default)]
+    rouse_modes: u32,
+    #[serde(default)]
+    structure_factor: u32,
+    #[serde(default)]
+    stress: bool,
 }
 
 // ---------------------------------------------------------------- parsing
@@ -534,6 +583,18 @@ fn validate(f: File, src: &Source) -> Result<Spec> {
             ),
         ));
     }
+    for (v, p, max) in [
+        (out.rouse_modes, "output.rouse_modes", MAX_ROUSE_MODES),
+        (
+            out.structure_factor,
+            "output.structure_factor",
+            MAX_WAVE_NUMBERS,
+        ),
+    ] {
+        if v > max {
+            return Err(src.bad(p, format!("{p} = {v}: {}", keys::allowed(p))));
+        }
+    }
     let lattice = Lattice {
         n,
         dx,
@@ -578,6 +639,10 @@ fn validate(f: File, src: &Source) -> Result<Spec> {
             observe_every: out.observe_every,
             checkpoint_every: out.checkpoint_every,
             profile_slabs: out.profile_slabs,
+            chains: out.chains,
+            rouse_modes: out.rouse_modes,
+            structure_factor: out.structure_factor,
+            stress: out.stress,
         },
         dt_rule,
         eos_c,

@@ -7,11 +7,12 @@
 //! after Ctrl-C or a failed step), so a file at `<path>` is always complete.
 
 use crate::error::{InputContext, Result};
+use crate::scenefile::Output;
 use base64::Engine as _;
 use mcap::records::{MessageHeader, Metadata};
 use mcap::{Compression, WriteOptions, Writer};
-use sdpd::observe::{self, Slab};
-use sdpd::{Real, Sim};
+use sdpd::observe::{self, Slab, StressSlab};
+use sdpd::{Real, Sim, Vec3};
 use serde::Serialize;
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
@@ -86,6 +87,12 @@ pub struct Trace {
     seq: u32,
     ticks: f64,
     slabs: Vec<Slab>,
+    output: Output,
+    /// Wave numbers of `S(k)` (empty: none).
+    ks: Vec<Real>,
+    stress: Vec<StressSlab>,
+    modes: Vec<Vec3>,
+    scratch: Vec<Vec3>,
     /// Messages written per topic.
     pub counts: [u64; 4],
     last_frame: Option<u64>,
@@ -132,8 +139,11 @@ pub fn probe_writable(path: &Path, what: &str) -> Result<()> {
 
 impl Trace {
     /// Create `<path>.part` (and its folder) and write the header, schemas, channels
-    /// and the metadata record.
-    pub fn create(path: &Path, meta: &Meta, slabs: u32) -> Result<Trace> {
+    /// and the metadata record. `output` says what `/observables` and `/profiles`
+    /// hold beyond the always-present fields; `ks` are the wave numbers of `S(k)`
+    /// ([`Output::wave_numbers`]).
+    pub fn create(path: &Path, meta: &Meta, output: &Output, ks: &[f64]) -> Result<Trace> {
+        let slabs = output.profile_slabs;
         probe_writable(path, "trace")?;
         let part = part_path(path);
         let file = File::create(&part).input(format!("trace {}: cannot write", path.display()))?;
@@ -196,6 +206,15 @@ impl Trace {
             seq: 0,
             ticks,
             slabs: vec![Slab::default(); slabs as usize],
+            output: *output,
+            ks: ks.iter().map(|&k| k as Real).collect(),
+            stress: if output.stress {
+                vec![StressSlab::default(); slabs as usize]
+            } else {
+                Vec::new()
+            },
+            modes: vec![Vec3::zeros(); output.rouse_modes as usize],
+            scratch: Vec::new(),
             counts: [0; 4],
             last_frame: None,
             last_obs: None,
@@ -308,7 +327,8 @@ impl Trace {
         if self.last_obs == Some(step) {
             return Ok(self.last_temperature);
         }
-        let o = Observables::of(sim);
+        let mut o = Observables::of(sim);
+        self.extras(sim, &mut o);
         let t = o.mean_temperature as Real;
         self.last_obs = Some(step);
         let lt = self.log_time(sim);
@@ -316,6 +336,16 @@ impl Trace {
         self.put(2, lt, &bytes)?;
         observe::profile(sim, &mut self.slabs);
         let kinds = sim.params().config().kinds as usize;
+        let stress = if self.output.stress {
+            observe::stress_profile(sim, &mut self.stress);
+            Some(StressColumns {
+                tau_xy: self.stress.iter().map(|s| num(s.tau_xy())).collect(),
+                n1: self.stress.iter().map(|s| num(s.n1())).collect(),
+                n2: self.stress.iter().map(|s| num(s.n2())).collect(),
+            })
+        } else {
+            None
+        };
         let p = Profiles {
             step,
             time: num(sim.time()),
@@ -325,11 +355,54 @@ impl Trace {
             density: (0..kinds)
                 .map(|k| self.slabs.iter().map(|s| num(s.density[k])).collect())
                 .collect(),
+            stress,
         };
         let bytes = serde_json::to_vec(&p).expect("json");
         self.put(3, lt, &bytes)?;
         self.last_temperature = t;
         Ok(t)
+    }
+
+    /// The optional per-chain observables the scene asked for.
+    fn extras(&mut self, sim: &Sim<'_>, o: &mut Observables) {
+        let chains = sim.chains().len();
+        if self.output.chains {
+            o.com = Some(
+                (0..chains)
+                    .map(|c| {
+                        let r = observe::chain_shape(sim, c).com;
+                        [num(r.x), num(r.y), num(r.z)]
+                    })
+                    .collect(),
+            );
+        }
+        if !self.modes.is_empty() {
+            let mut all = Vec::with_capacity(chains);
+            for c in 0..chains {
+                observe::rouse_modes(sim, c, &mut self.modes);
+                all.push(
+                    self.modes
+                        .iter()
+                        .map(|x| [num(x.x), num(x.y), num(x.z)])
+                        .collect(),
+                );
+            }
+            o.rouse = Some(all);
+        }
+        if !self.ks.is_empty() {
+            let mut all = Vec::with_capacity(chains);
+            let mut out = vec![0.0 as Real; self.ks.len()];
+            for c in 0..chains {
+                let n = sim.chains()[c].len as usize;
+                if self.scratch.len() < n {
+                    self.scratch.resize(n, Vec3::zeros());
+                }
+                observe::structure_factor(sim, c, &self.ks, &mut self.scratch, &mut out);
+                all.push(out.iter().map(|&x| num(x)).collect());
+            }
+            o.k = Some(self.ks.iter().map(|&k| num(k)).collect());
+            o.sk = Some(all);
+        }
     }
 
     /// Finish the current chunk and flush it to the file.
@@ -392,6 +465,18 @@ pub struct Observables {
     pub rg2: Vec<f64>,
     /// `Re^2` of each chain.
     pub re2: Vec<f64>,
+    /// Centre of mass of each chain, unwrapped from its first bead (`output.chains`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub com: Option<Vec<[f64; 3]>>,
+    /// Rouse modes `rouse[chain][p - 1] = X_p` (`output.rouse_modes`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rouse: Option<Vec<Vec<[f64; 3]>>>,
+    /// Wave numbers of `sk` (`output.structure_factor`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub k: Option<Vec<f64>>,
+    /// Single-chain structure factor `sk[chain][i] = S(k[i])`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sk: Option<Vec<Vec<f64>>>,
 }
 
 /// Density statistics.
@@ -429,6 +514,10 @@ impl Observables {
             max_bond_stretch: num(observe::max_stretch(sim)),
             rg2: shapes.iter().map(|s| num(s.rg2)).collect(),
             re2: shapes.iter().map(|s| num(s.re2)).collect(),
+            com: None,
+            rouse: None,
+            k: None,
+            sk: None,
         }
     }
 }
@@ -441,6 +530,15 @@ struct Profiles {
     vx: Vec<f64>,
     count: Vec<u32>,
     density: Vec<Vec<f64>>,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    stress: Option<StressColumns>,
+}
+
+#[derive(Serialize)]
+struct StressColumns {
+    tau_xy: Vec<f64>,
+    n1: Vec<f64>,
+    n2: Vec<f64>,
 }
 
 fn palette(c: usize) -> (f64, f64, f64) {
@@ -586,7 +684,14 @@ pub fn observables_schema() -> Value {
                 "properties": {"min": number(), "mean": number(), "max": number()}},
             "max_bond_stretch": {"type": "number", "minimum": 0, "description": "largest r / R0 of any bond (0 without bonds)"},
             "rg2": per_chain("squared radius of gyration of each chain"),
-            "re2": per_chain("squared end-to-end distance of each chain")
+            "re2": per_chain("squared end-to-end distance of each chain"),
+            "com": {"type": "array", "items": vec3_schema("centre of mass"),
+                "description": "centre of mass of each chain, unwrapped from its first bead (output.chains; jumps by a box length when the first bead crosses the boundary)"},
+            "rouse": {"type": "array", "items": {"type": "array", "items": vec3_schema("X_p")},
+                "description": "Rouse modes rouse[chain][p-1] = X_p = (1/N) sum_n cos(p pi (n - 1/2)/N) r_n (output.rouse_modes)"},
+            "k": {"type": "array", "items": number(), "description": "wave numbers of sk (output.structure_factor)"},
+            "sk": {"type": "array", "items": {"type": "array", "items": number()},
+                "description": "single-chain structure factor sk[chain][i] = S(k[i]) = (1/N) sum_ij sin(k r_ij)/(k r_ij)"}
         }
     })
 }
@@ -607,7 +712,10 @@ pub fn profiles_schema() -> Value {
             "vx": {"type": "array", "items": number(), "description": "mean v_x of each slab (0 when empty)"},
             "count": {"type": "array", "items": {"type": "integer", "minimum": 0}, "description": "particles in each slab"},
             "density": {"type": "array", "items": {"type": "array", "items": number()},
-                "description": "number density of each kind in each slab: density[kind][slab], per unit volume (area in 2D)"}
+                "description": "number density of each kind in each slab: density[kind][slab], per unit volume (area in 2D)"},
+            "tau_xy": {"type": "array", "items": number(), "description": "Irving-Kirkwood shear stress of each slab, sigma_yx = -(sum m u_y u_x + sum r_y f_x)/V (output.stress)"},
+            "n1": {"type": "array", "items": number(), "description": "first normal-stress difference sigma_xx - sigma_yy of each slab (output.stress)"},
+            "n2": {"type": "array", "items": number(), "description": "second normal-stress difference sigma_yy - sigma_zz of each slab (output.stress)"}
         }
     })
 }
