@@ -1,33 +1,141 @@
 //! `sdpd analyze` and `sdpd sweep`: the paper's measurements from traces.
+//!
+//! [`data`] reads traces, [`estimate`] holds the estimators on plain time series,
+//! [`measure`] applies them to one trace and combines traces by chain length,
+//! [`output`] prints the summary, JSON, CSV tables and SVG plots, and [`sweep`]
+//! runs a scene over chain lengths and seeds.
+
+pub mod data;
+pub mod estimate;
+pub mod measure;
+pub mod output;
+pub mod svg;
+pub mod sweep;
 
 use crate::error::{Failure, Result};
 use clap::Args;
+use measure::{Group, Scaling, Settings, TraceResult};
+use serde::Serialize;
 use std::path::PathBuf;
 
 /// Options of `sdpd analyze`.
-#[derive(Args, Debug)]
+#[derive(Args, Debug, Clone)]
 pub struct AnalyzeArgs {
     /// MCAP traces written by `sdpd run` (several: chain lengths, seeds).
     #[arg(required = true)]
     pub traces: Vec<PathBuf>,
+    #[command(flatten)]
+    pub out: ReportArgs,
+}
+
+/// Where and how `analyze` (and `sweep`) report.
+#[derive(Args, Debug, Clone, Default)]
+pub struct ReportArgs {
     /// Print the results as JSON instead of the human summary.
     #[arg(long)]
     pub json: bool,
+    /// Write CSV tables into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub csv: Option<PathBuf>,
+    /// Write SVG plots into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub plots: Option<PathBuf>,
+    /// Fraction of each trace's observations discarded at the start (equilibration).
+    #[arg(long, value_name = "FRACTION", default_value_t = 0.1)]
+    pub skip: f64,
 }
 
-/// Options of `sdpd sweep`.
-#[derive(Args, Debug)]
-pub struct SweepArgs {
-    /// Scene file or preset name.
-    pub scene: String,
+/// Everything `analyze` measured.
+#[derive(Clone, Debug, Serialize)]
+pub struct Report {
+    /// sdpd version.
+    pub sdpd_version: &'static str,
+    /// Fraction of observations skipped.
+    pub skip: f64,
+    /// Per trace.
+    pub traces: Vec<TraceResult>,
+    /// Chain measurements combined by chain length.
+    pub groups: Vec<Group>,
+    /// Exponents across chain lengths.
+    pub scaling: Scaling,
+}
+
+/// Read, check and measure the traces.
+pub fn analyze(paths: &[PathBuf], skip: f64) -> Result<Report> {
+    if !(0.0..0.95).contains(&skip) {
+        return Err(Failure::input(format!(
+            "--skip {skip}: allowed 0 <= skip < 0.95"
+        )));
+    }
+    let mut data = Vec::with_capacity(paths.len());
+    for p in paths {
+        data.push(data::read(p)?);
+    }
+    // Traces analysed together must be of one kind: same dimension, and all flows
+    // or all at rest (chain lengths, seeds and sizes may differ).
+    let kind = |d: &data::TraceData| {
+        (
+            d.spec.config.dim,
+            matches!(d.spec.config.body, sdpd::BodyForce::ReversePoiseuille { .. }),
+        )
+    };
+    let k0 = kind(&data[0]);
+    for d in &data[1..] {
+        let k = kind(d);
+        if k != k0 {
+            let word = |k: (u8, bool)| {
+                format!(
+                    "{}D {}",
+                    k.0,
+                    if k.1 {
+                        "reverse-Poiseuille flow"
+                    } else {
+                        "scene without flow"
+                    }
+                )
+            };
+            return Err(Failure::input(format!(
+                "trace {} is a {} but trace {} is a {}: allowed traces of one kind (same dim, all flows or none) in one analyze",
+                d.path,
+                word(k),
+                data[0].path,
+                word(k0)
+            )));
+        }
+    }
+    let s = Settings { skip };
+    let traces: Vec<TraceResult> = data.iter().map(|d| measure::measure(d, &s)).collect();
+    let groups = measure::groups(&traces);
+    let scaling = measure::scaling(&groups);
+    Ok(Report {
+        sdpd_version: crate::VERSION,
+        skip,
+        traces,
+        groups,
+        scaling,
+    })
+}
+
+/// Print or write the report as asked.
+pub fn emit(r: &Report, o: &ReportArgs) -> Result<()> {
+    if let Some(dir) = &o.csv {
+        output::write_csv(r, dir)?;
+    }
+    if let Some(dir) = &o.plots {
+        output::write_plots(r, dir)?;
+    }
+    if o.json {
+        println!("{}", output::json(r));
+    } else {
+        print!("{}", output::summary(r));
+    }
+    Ok(())
 }
 
 /// Run `sdpd analyze`.
-pub fn cmd_analyze(_a: &AnalyzeArgs) -> Result<()> {
-    Err(Failure::input("analyze: not built yet".to_string()))
+pub fn cmd_analyze(a: &AnalyzeArgs) -> Result<()> {
+    let r = analyze(&a.traces, a.out.skip)?;
+    emit(&r, &a.out)
 }
 
-/// Run `sdpd sweep`.
-pub fn cmd_sweep(_a: &SweepArgs) -> Result<()> {
-    Err(Failure::input("sweep: not built yet".to_string()))
-}
+pub use sweep::{SweepArgs, cmd_sweep};
