@@ -261,7 +261,7 @@ pub fn relaxation_time(c: &[f64], dt: f64) -> Option<Est> {
     let mut t = Vec::new();
     let mut y = Vec::new();
     for (j, &v) in c.iter().enumerate() {
-        if !(v >= 0.1 && v <= 1.0 + 1e-12) {
+        if !(0.1..=1.0 + 1e-12).contains(&v) {
             if v > 1.0 {
                 continue;
             }
@@ -336,7 +336,13 @@ pub fn rpf_fit(y: &[f64], v: &[f64], l: f64, rho_g: f64) -> Option<RpfFit> {
         .iter()
         .zip(v)
         .filter(|(a, b)| a.is_finite() && b.is_finite())
-        .map(|(&yy, &vv)| if yy < half { (yy, vv) } else { (yy - half, -vv) })
+        .map(|(&yy, &vv)| {
+            if yy < half {
+                (yy, vv)
+            } else {
+                (yy - half, -vv)
+            }
+        })
         .unzip();
     let n = fy.len();
     if n < 3 {
@@ -380,7 +386,11 @@ pub fn rpf_fit(y: &[f64], v: &[f64], l: f64, rho_g: f64) -> Option<RpfFit> {
     }
     jtj[1][0] = jtj[0][1];
     let det = jtj[0][0] * jtj[1][1] - jtj[0][1] * jtj[1][0];
-    let s2 = if n > 2 { rss / (n - 2) as f64 } else { f64::NAN };
+    let s2 = if n > 2 {
+        rss / (n - 2) as f64
+    } else {
+        f64::NAN
+    };
     let (cpp, cvv, cpv) = if det > 0.0 {
         (
             s2 * jtj[1][1] / det,
@@ -555,7 +565,13 @@ mod tests {
         let k: Vec<f64> = (0..40).map(|i| 0.05 * 1.12f64.powi_free(i)).collect();
         let s: Vec<f64> = k
             .iter()
-            .map(|&q| if q > 0.2 && q < 1.0 { 3.0 * q.powf(-1.0 / 0.6) } else { 7.0 })
+            .map(|&q| {
+                if q > 0.2 && q < 1.0 {
+                    3.0 * q.powf(-1.0 / 0.6)
+                } else {
+                    7.0
+                }
+            })
             .collect();
         let (nu, line) = nu_from_sk(&k, &s, 5.0, 1.0).unwrap();
         assert!((nu.value - 0.6).abs() < 1e-9, "{nu:?}");

@@ -82,13 +82,14 @@ pub struct FlowResult {
     pub fit: Option<RpfFit>,
     /// Time-averaged number density per kind per slab.
     pub density: Vec<Vec<Est>>,
-    /// Bead-density peaks `(y, density / mean)` (local maxima above the mean by 5%).
+    /// Bead-density peaks `(y, density / mean)`: local maxima above the mean by 5%
+    /// and by two block errors.
     pub bead_peaks: Vec<(f64, f64)>,
     /// Time-averaged `tau_xy` per slab, when the trace has stresses.
     pub tau_xy: Vec<Est>,
     /// `N1` per slab.
     pub n1: Vec<Est>,
-    /// `N2` per slab.
+    /// `N2` per slab (3D; in 2D `sigma_zz = 0` and `N2` is just `sigma_yy`).
     pub n2: Vec<Est>,
     /// The momentum balance, when the trace has stresses.
     pub balance: Option<Balance>,
@@ -226,10 +227,7 @@ fn chains(t: &TraceData, obs: &[&super::data::Obs], dt_obs: f64) -> ChainResult 
     let mut rouse = Vec::new();
     let modes: Vec<&Vec<Vec<[f64; 3]>>> = obs.iter().filter_map(|o| o.rouse.as_ref()).collect();
     if modes.len() == obs.len() {
-        let np = modes
-            .first()
-            .and_then(|m| m.first())
-            .map_or(0, |m| m.len());
+        let np = modes.first().and_then(|m| m.first()).map_or(0, |m| m.len());
         for p in 0..np {
             // series[chain][time]
             let series: Vec<Vec<[f64; 3]>> = (0..nc)
@@ -328,8 +326,7 @@ fn flow(t: &TraceData, prof: &[&super::data::Prof], g: f64) -> FlowResult {
     let kinds = cfg.kinds as usize;
     let density: Vec<Vec<Est>> = (0..kinds)
         .map(|k| {
-            columns(&prof.iter().map(|p| p.density.get(k)).collect::<Vec<_>>())
-                .unwrap_or_default()
+            columns(&prof.iter().map(|p| p.density.get(k)).collect::<Vec<_>>()).unwrap_or_default()
         })
         .collect();
     let rho: f64 = density
@@ -350,6 +347,10 @@ fn flow(t: &TraceData, prof: &[&super::data::Prof], g: f64) -> FlowResult {
         let m = est::mean(&d);
         est::peaks(&d, 0.05)
             .into_iter()
+            .filter(|&(i, v)| {
+                let err = density[bead][i].err;
+                err.is_nan() || err <= 0.0 || v - m > 2.0 * err
+            })
             .map(|(i, v)| (y[i], v / m))
             .collect()
     } else {
@@ -384,15 +385,13 @@ fn flow(t: &TraceData, prof: &[&super::data::Prof], g: f64) -> FlowResult {
                 slope_imposed: -rho_g,
             });
         }
-        rheology = est::rheology(
-            &y,
-            &values(&vx),
-            &tv,
-            &values(&n1),
-            &values(&n2),
-            w,
-            0.3,
-        );
+        // In 2D sigma_zz is zero: N2 and Psi2 mean nothing there.
+        let n2v = if cfg.dim == 3 {
+            values(&n2)
+        } else {
+            vec![f64::NAN; ns]
+        };
+        rheology = est::rheology(&y, &values(&vx), &tv, &values(&n1), &n2v, w, 0.3);
     }
     FlowResult {
         y,

@@ -76,7 +76,10 @@ pub fn analyze(paths: &[PathBuf], skip: f64) -> Result<Report> {
     let kind = |d: &data::TraceData| {
         (
             d.spec.config.dim,
-            matches!(d.spec.config.body, sdpd::BodyForce::ReversePoiseuille { .. }),
+            matches!(
+                d.spec.config.body,
+                sdpd::BodyForce::ReversePoiseuille { .. }
+            ),
         )
     };
     let k0 = kind(&data[0]);

@@ -267,7 +267,9 @@ pub fn write_csv(r: &Report, dir: &Path) -> Result<()> {
             }
         }
         if let Some(f) = &t.flow {
-            let mut s = String::from("y,vx,vx_err,vx_fit,tau_xy,tau_xy_err,tau_xy_imposed,n1,n1_err,n2,n2_err");
+            let mut s = String::from(
+                "y,vx,vx_err,vx_fit,tau_xy,tau_xy_err,tau_xy_imposed,n1,n1_err,n2,n2_err",
+            );
             for k in 0..f.density.len() {
                 let _ = write!(s, ",density_{k},density_{k}_err");
             }
@@ -282,7 +284,11 @@ pub fn write_csv(r: &Report, dir: &Path) -> Result<()> {
                         -rpf_shape(*y - f.l / 2.0, q, q, fit.p.value, fit.vc.value)
                     }
                 });
-                let get = |v: &Vec<Est>| v.get(i).map_or(",".to_string(), |x| format!("{},{}", num(x.value), num(x.err)));
+                let get = |v: &Vec<Est>| {
+                    v.get(i).map_or(",".to_string(), |x| {
+                        format!("{},{}", num(x.value), num(x.err))
+                    })
+                };
                 let _ = write!(
                     s,
                     "{},{},{},{},{},{},{}",
@@ -337,8 +343,14 @@ fn power_series(name: &str, pts: &[(f64, f64, f64)]) -> Vec<Series> {
     let mut v = vec![Series::points(name, pts.to_vec())];
     let (x, y): (Vec<f64>, Vec<f64>) = pts.iter().map(|p| (p.0, p.1)).unzip();
     if let Some(l) = super::estimate::power_law(&x, &y) {
-        let lo = x.iter().copied().fold(f64::INFINITY, |a, b| if b < a { b } else { a });
-        let hi = x.iter().copied().fold(0.0, |a, b| if b > a { b } else { a });
+        let lo = x
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, |a, b| if b < a { b } else { a });
+        let hi = x
+            .iter()
+            .copied()
+            .fold(0.0, |a, b| if b > a { b } else { a });
         v.push(Series::line(
             format!("fit: exponent {:.3}", l.b.value),
             fit_line(&[lo, hi], l.a.value.exp(), l.b.value),
@@ -358,24 +370,58 @@ pub fn write_plots(r: &Report, dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).input(format!("--plots {}: cannot create", dir.display()))?;
     let g = &r.groups;
     if !g.is_empty() {
-        let rg: Vec<_> = g.iter().map(|g| (g.beads as f64, g.rg2.value, g.rg2.err)).collect();
-        let re: Vec<_> = g.iter().map(|g| (g.beads as f64, g.re2.value, g.re2.err)).collect();
+        let rg: Vec<_> = g
+            .iter()
+            .map(|g| (g.beads as f64, g.rg2.value, g.rg2.err))
+            .collect();
+        let re: Vec<_> = g
+            .iter()
+            .map(|g| (g.beads as f64, g.re2.value, g.re2.err))
+            .collect();
         let mut s = power_series("<Rg^2>", &rg);
         s.extend(power_series("<Re^2>", &re));
-        write(dir, "fig1-rg2-vs-n.svg", &plot("Chain size vs N", "N", "<Rg^2>, <Re^2>", true, true, s).svg())?;
+        write(
+            dir,
+            "fig1-rg2-vs-n.svg",
+            &plot("Chain size vs N", "N", "<Rg^2>, <Re^2>", true, true, s).svg(),
+        )?;
         let d: Vec<_> = g
             .iter()
             .filter_map(|g| g.d_inf.or(g.d).map(|d| (g.beads as f64, d.value, d.err)))
             .collect();
         if !d.is_empty() {
-            write(dir, "fig3-d-vs-n.svg", &plot("Diffusion coefficient vs N", "N", "D", true, true, power_series("D", &d)).svg())?;
+            write(
+                dir,
+                "fig3-d-vs-n.svg",
+                &plot(
+                    "Diffusion coefficient vs N",
+                    "N",
+                    "D",
+                    true,
+                    true,
+                    power_series("D", &d),
+                )
+                .svg(),
+            )?;
         }
         let t: Vec<_> = g
             .iter()
             .filter_map(|g| g.tau_g.map(|d| (g.beads as f64, d.value, d.err)))
             .collect();
         if !t.is_empty() {
-            write(dir, "fig4-tau-g-vs-n.svg", &plot("Longest relaxation time vs N", "N", "tau_G", true, true, power_series("tau_G", &t)).svg())?;
+            write(
+                dir,
+                "fig4-tau-g-vs-n.svg",
+                &plot(
+                    "Longest relaxation time vs N",
+                    "N",
+                    "tau_G",
+                    true,
+                    true,
+                    power_series("tau_G", &t),
+                )
+                .svg(),
+            )?;
         }
         let mut np = Vec::new();
         let mut sz = Vec::new();
@@ -388,21 +434,53 @@ pub fn write_plots(r: &Report, dir: &Path) -> Result<()> {
             }
         }
         if !np.is_empty() {
-            write(dir, "fig5-tau-p-vs-n-over-p.svg", &plot("Rouse relaxation times vs N/p", "N/p", "tau_p", true, true, power_series("tau_p", &np)).svg())?;
-            write(dir, "fig6-tau-p-vs-mode-size.svg", &plot("Rouse relaxation times vs (p <X_p^2>)^(1/2)", "(p <X_p^2>)^(1/2)", "tau_p", true, true, power_series("tau_p", &sz)).svg())?;
+            write(
+                dir,
+                "fig5-tau-p-vs-n-over-p.svg",
+                &plot(
+                    "Rouse relaxation times vs N/p",
+                    "N/p",
+                    "tau_p",
+                    true,
+                    true,
+                    power_series("tau_p", &np),
+                )
+                .svg(),
+            )?;
+            write(
+                dir,
+                "fig6-tau-p-vs-mode-size.svg",
+                &plot(
+                    "Rouse relaxation times vs (p <X_p^2>)^(1/2)",
+                    "(p <X_p^2>)^(1/2)",
+                    "tau_p",
+                    true,
+                    true,
+                    power_series("tau_p", &sz),
+                )
+                .svg(),
+            )?;
         }
     }
     for t in &r.traces {
         let st = stem(t);
         if let Some(c) = &t.chain {
             if !c.k.is_empty() {
-                let pts = c.k.iter().zip(&c.s_k).map(|(k, s)| (*k, *s, f64::NAN)).collect();
+                let pts =
+                    c.k.iter()
+                        .zip(&c.s_k)
+                        .map(|(k, s)| (*k, *s, f64::NAN))
+                        .collect();
                 let mut s = vec![Series::points(format!("N = {}", c.beads), pts)];
                 if let Some(nu) = c.nu_sk {
                     // Reference slope -1/nu through the window's middle.
                     let k0 = (1.0 / c.rg2.value.sqrt() / c.b).sqrt();
                     let i = c.k.iter().enumerate().fold(0, |b, (i, k)| {
-                        if (k - k0).abs() < (c.k[b] - k0).abs() { i } else { b }
+                        if (k - k0).abs() < (c.k[b] - k0).abs() {
+                            i
+                        } else {
+                            b
+                        }
                     });
                     let amp = c.s_k[i] * c.k[i].powf(1.0 / nu.value);
                     s.push(Series::line(
@@ -410,24 +488,56 @@ pub fn write_plots(r: &Report, dir: &Path) -> Result<()> {
                         fit_line(&[1.0 / c.rg2.value.sqrt(), 1.0 / c.b], amp, -1.0 / nu.value),
                     ));
                 }
-                write(dir, &format!("{st}-fig2-sk.svg"), &plot("Single-chain structure factor", "k", "S(k)", true, true, s).svg())?;
+                write(
+                    dir,
+                    &format!("{st}-fig2-sk.svg"),
+                    &plot("Single-chain structure factor", "k", "S(k)", true, true, s).svg(),
+                )?;
             }
-            let cg = c.c_g.iter().enumerate().map(|(j, v)| (j as f64 * c.dt_obs, *v, f64::NAN)).collect();
+            let cg = c
+                .c_g
+                .iter()
+                .enumerate()
+                .map(|(j, v)| (j as f64 * c.dt_obs, *v, f64::NAN))
+                .collect();
             let mut s = vec![Series::points("C_G", cg)];
             if let Some(tau) = c.tau_g {
                 let tmax = c.c_g.len() as f64 * c.dt_obs;
                 s.push(Series::line(
                     format!("exp(-t/{:.3e})", tau.value),
-                    (0..50).map(|i| {
-                        let t = tmax * i as f64 / 49.0;
-                        (t, (-t / tau.value).exp())
-                    }).collect(),
+                    (0..50)
+                        .map(|i| {
+                            let t = tmax * i as f64 / 49.0;
+                            (t, (-t / tau.value).exp())
+                        })
+                        .collect(),
                 ));
             }
-            write(dir, &format!("{st}-cg.svg"), &plot("Autocorrelation of Rg", "t", "C_G", false, true, s).svg())?;
+            write(
+                dir,
+                &format!("{st}-cg.svg"),
+                &plot("Autocorrelation of Rg", "t", "C_G", false, true, s).svg(),
+            )?;
             if !c.msd.is_empty() {
-                let m = c.msd.iter().enumerate().map(|(j, v)| ((j + 1) as f64 * c.dt_obs, *v, f64::NAN)).collect();
-                write(dir, &format!("{st}-msd.svg"), &plot("Centre-of-mass MSD", "t", "g(t)", true, true, vec![Series::points("g", m)]).svg())?;
+                let m = c
+                    .msd
+                    .iter()
+                    .enumerate()
+                    .map(|(j, v)| ((j + 1) as f64 * c.dt_obs, *v, f64::NAN))
+                    .collect();
+                write(
+                    dir,
+                    &format!("{st}-msd.svg"),
+                    &plot(
+                        "Centre-of-mass MSD",
+                        "t",
+                        "g(t)",
+                        true,
+                        true,
+                        vec![Series::points("g", m)],
+                    )
+                    .svg(),
+                )?;
             }
         }
         if let Some(f) = &t.flow {
@@ -439,7 +549,10 @@ pub fn write_plots(r: &Report, dir: &Path) -> Result<()> {
 
 fn flow_plots(dir: &Path, st: &str, f: &FlowResult) -> Result<()> {
     let pts = |v: &Vec<Est>| -> Vec<(f64, f64, f64)> {
-        f.y.iter().zip(v).map(|(y, e)| (*y / f.l, e.value, e.err)).collect()
+        f.y.iter()
+            .zip(v)
+            .map(|(y, e)| (*y / f.l, e.value, e.err))
+            .collect()
     };
     let mut s = vec![Series::points("v_x", pts(&f.vx))];
     if let Some(fit) = f.fit {
@@ -459,7 +572,11 @@ fn flow_plots(dir: &Path, st: &str, f: &FlowResult) -> Result<()> {
                 .collect(),
         ));
     }
-    write(dir, &format!("{st}-fig8-velocity.svg"), &plot("Velocity profile", "y / L", "v_x", false, false, s).svg())?;
+    write(
+        dir,
+        &format!("{st}-fig8-velocity.svg"),
+        &plot("Velocity profile", "y / L", "v_x", false, false, s).svg(),
+    )?;
     let s: Vec<Series> = f
         .density
         .iter()
@@ -468,15 +585,33 @@ fn flow_plots(dir: &Path, st: &str, f: &FlowResult) -> Result<()> {
             let m = super::estimate::mean(&d.iter().map(|e| e.value).collect::<Vec<_>>());
             Series::points(
                 format!("kind {k}"),
-                f.y.iter().zip(d).map(|(y, e)| (*y / f.l, e.value / m, e.err / m)).collect(),
+                f.y.iter()
+                    .zip(d)
+                    .map(|(y, e)| (*y / f.l, e.value / m, e.err / m))
+                    .collect(),
             )
         })
         .collect();
-    write(dir, &format!("{st}-fig9-density.svg"), &plot("Normalised number density", "y / L", "density / mean", false, false, s).svg())?;
+    write(
+        dir,
+        &format!("{st}-fig9-density.svg"),
+        &plot(
+            "Normalised number density",
+            "y / L",
+            "density / mean",
+            false,
+            false,
+            s,
+        )
+        .svg(),
+    )?;
     if !f.tau_xy.is_empty() {
         let scale = f.rho * f.g * f.l / 4.0;
         let norm = |v: &Vec<Est>| -> Vec<(f64, f64, f64)> {
-            f.y.iter().zip(v).map(|(y, e)| (*y / f.l, e.value / scale, e.err / scale)).collect()
+            f.y.iter()
+                .zip(v)
+                .map(|(y, e)| (*y / f.l, e.value / scale, e.err / scale))
+                .collect()
         };
         let imposed = (0..=200)
             .map(|i| {
@@ -487,23 +622,53 @@ fn flow_plots(dir: &Path, st: &str, f: &FlowResult) -> Result<()> {
         write(
             dir,
             &format!("{st}-fig10-tau-xy.svg"),
-            &plot("Shear stress / (rho g L/4)", "y / L", "tau_xy / (rho g L/4)", false, false,
-                vec![Series::points("measured", norm(&f.tau_xy)), Series::line("imposed rho g (L/4 - y)", imposed)]).svg(),
+            &plot(
+                "Shear stress / (rho g L/4)",
+                "y / L",
+                "tau_xy / (rho g L/4)",
+                false,
+                false,
+                vec![
+                    Series::points("measured", norm(&f.tau_xy)),
+                    Series::line("imposed rho g (L/4 - y)", imposed),
+                ],
+            )
+            .svg(),
         )?;
         write(
             dir,
             &format!("{st}-fig12-normal-stress.svg"),
-            &plot("Normal-stress differences / (rho g L/4)", "y / L", "N / (rho g L/4)", false, false,
-                vec![Series::points("N1", norm(&f.n1)), Series::points("N2", norm(&f.n2))]).svg(),
+            &plot(
+                "Normal-stress differences / (rho g L/4)",
+                "y / L",
+                "N / (rho g L/4)",
+                false,
+                false,
+                vec![
+                    Series::points("N1", norm(&f.n1)),
+                    Series::points("N2", norm(&f.n2)),
+                ],
+            )
+            .svg(),
         )?;
         let rh = |g: fn(&super::estimate::Rheo) -> f64| -> Vec<(f64, f64, f64)> {
-            f.rheology.iter().map(|r| (r.shear_rate.abs(), g(r), f64::NAN)).collect()
+            f.rheology
+                .iter()
+                .map(|r| (r.shear_rate.abs(), g(r), f64::NAN))
+                .collect()
         };
         write(
             dir,
             &format!("{st}-viscosity.svg"),
-            &plot("Viscosity vs shear rate", "|shear rate|", "tau_xy / shear rate", true, false,
-                vec![Series::points("viscosity", rh(|r| r.viscosity))]).svg(),
+            &plot(
+                "Viscosity vs shear rate",
+                "|shear rate|",
+                "tau_xy / shear rate",
+                true,
+                false,
+                vec![Series::points("viscosity", rh(|r| r.viscosity))],
+            )
+            .svg(),
         )?;
     }
     Ok(())

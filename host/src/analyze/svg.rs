@@ -55,7 +55,9 @@ const COLORS: [&str; 8] = [
 ];
 
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 fn tick_label(v: f64) -> String {
@@ -73,7 +75,7 @@ fn tick_label(v: f64) -> String {
 
 fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
     let span = hi - lo;
-    if !(span > 0.0) {
+    if span.is_nan() || span <= 0.0 {
         return vec![lo];
     }
     let raw = span / 5.0;
@@ -102,7 +104,8 @@ impl Plot {
         let ok = |x: f64, y: f64| {
             x.is_finite() && y.is_finite() && (!self.logx || x > 0.0) && (!self.logy || y > 0.0)
         };
-        let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, -f64::INFINITY, f64::INFINITY, -f64::INFINITY);
+        let (mut x0, mut x1, mut y0, mut y1) =
+            (f64::INFINITY, -f64::INFINITY, f64::INFINITY, -f64::INFINITY);
         for s in &self.series {
             for &(x, y, e) in &s.points {
                 if !ok(x, y) {
@@ -159,7 +162,9 @@ impl Plot {
             if log {
                 let (a, c) = (lo.ceil() as i64, hi.floor() as i64);
                 if c - a >= 1 {
-                    return (a..=c).map(|e| (e as f64, tick_label(10f64.powf(e as f64)))).collect();
+                    return (a..=c)
+                        .map(|e| (e as f64, tick_label(10f64.powf(e as f64))))
+                        .collect();
                 }
                 return nice_ticks(10f64.powf(lo), 10f64.powf(hi))
                     .into_iter()
@@ -167,7 +172,10 @@ impl Plot {
                     .map(|v| (v.log10(), tick_label(v)))
                     .collect();
             }
-            nice_ticks(lo, hi).into_iter().map(|v| (v, tick_label(v))).collect()
+            nice_ticks(lo, hi)
+                .into_iter()
+                .map(|v| (v, tick_label(v)))
+                .collect()
         };
         for (a, s) in axis_ticks(x0, x1, self.logx) {
             let x = px(a);
@@ -283,13 +291,20 @@ mod tests {
             logx: true,
             logy: true,
             series: vec![
-                Series::points("a", vec![(1.0, 2.0, 0.1), (10.0, 20.0, 1.0), (-1.0, 1.0, 0.0)]),
+                Series::points(
+                    "a",
+                    vec![(1.0, 2.0, 0.1), (10.0, 20.0, 1.0), (-1.0, 1.0, 0.0)],
+                ),
                 Series::line("fit", vec![(1.0, 2.0), (10.0, 20.0)]),
             ],
         };
         let s = p.svg();
         assert!(s.starts_with("<svg") && s.trim_end().ends_with("</svg>"));
-        assert_eq!(s.matches("<circle").count(), 2, "the x <= 0 point is dropped on a log axis");
+        assert_eq!(
+            s.matches("<circle").count(),
+            2,
+            "the x <= 0 point is dropped on a log axis"
+        );
         assert!(s.contains("<polyline") && s.contains("t &lt;1&gt;"));
     }
 }

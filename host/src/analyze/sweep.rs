@@ -52,8 +52,11 @@ pub struct SweepRun {
     pub trace: PathBuf,
 }
 
+/// Scene overrides of one run.
+pub type Sets = Vec<(String, toml::Value)>;
+
 /// The runs of a sweep, validated (every scene parses and fits) before any runs.
-pub fn plan(a: &SweepArgs) -> Result<Vec<(SweepRun, Vec<(String, toml::Value)>)>> {
+pub fn plan(a: &SweepArgs) -> Result<Vec<(SweepRun, Sets)>> {
     if a.beads.is_empty() || a.beads.contains(&0) {
         return Err(Failure::input(
             "--beads: allowed a comma-separated list of chain lengths >= 1",

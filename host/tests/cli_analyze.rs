@@ -1,0 +1,356 @@
+//! `sdpd analyze` and `sdpd sweep` on short runs: the JSON fields exist and agree
+//! with the trace and with exact relations (Rouse modes against Rg, the momentum
+//! balance of reverse-Poiseuille flow), and bad input is refused with exit 2.
+
+mod common;
+use common::*;
+use serde_json::Value;
+use std::path::Path;
+
+/// A small single chain with every chain output on: 10^3 sites, N = 8, all
+/// `N - 1 = 7` Rouse modes, 8 wave numbers, an observation every 4 steps.
+const CHAIN: &[&str] = &[
+    "run",
+    "single-chain",
+    "--set",
+    "box.n=[10,10,10]",
+    "--set",
+    "chains.beads=8",
+    "--set",
+    "output.chains=true",
+    "--set",
+    "output.rouse_modes=7",
+    "--set",
+    "output.structure_factor=8",
+    "--observe-every",
+    "4",
+    "--frames-every",
+    "0",
+    "-q",
+];
+
+/// Run [`CHAIN`] for `steps` into `out`.
+fn chain_run(dir: &Path, steps: &str, out: &str) {
+    let mut run = CHAIN.to_vec();
+    run.extend(["--steps", steps, "--out", out]);
+    ok(dir, &run);
+}
+
+fn json(dir: &Path, args: &[&str]) -> Value {
+    let out = ok(dir, args);
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("not JSON ({e}):\n{out}"))
+}
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+#[test]
+fn single_chain_measurements_agree_with_the_trace() {
+    let d = scratch();
+    chain_run(d.path(), "400", "c.mcap");
+    let r = json(d.path(), &["analyze", "c.mcap", "--json", "--skip", "0"]);
+    let c = &r["traces"][0]["chain"];
+    assert_eq!(c["beads"], 8);
+    let data = sdpd_cli::analyze::data::read(&d.path().join("c.mcap")).unwrap();
+    // <Rg^2> and <Re^2> are the means of the trace's values.
+    let n = data.obs.len() as f64;
+    let rg2: f64 = data.obs.iter().map(|o| o.rg2[0]).sum::<f64>() / n;
+    let re2: f64 = data.obs.iter().map(|o| o.re2[0]).sum::<f64>() / n;
+    assert_eq!(r["traces"][0]["observations"], data.obs.len());
+    assert!((f(&c["rg2"]["value"]) / rg2 - 1.0).abs() < 1e-12);
+    assert!((f(&c["re2"]["value"]) / re2 - 1.0).abs() < 1e-12);
+    assert!(f(&c["rg2"]["err"]) > 0.0);
+    // With all N - 1 modes, Rg^2 = 2 sum_p |X_p|^2 exactly in every state.
+    for o in &data.obs {
+        let x = &o.rouse.as_ref().expect("rouse in the trace")[0];
+        assert_eq!(x.len(), 7);
+        let s: f64 = x
+            .iter()
+            .map(|v| v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+            .sum();
+        assert!((2.0 * s / o.rg2[0] - 1.0).abs() < 1e-9, "step {}", o.step);
+    }
+    let modes = c["rouse"].as_array().unwrap();
+    assert_eq!(modes.len(), 7);
+    let sum_x2: f64 = modes.iter().map(|m| f(&m["x2"]["value"])).sum();
+    assert!((2.0 * sum_x2 / rg2 - 1.0).abs() < 1e-9);
+    // Autocorrelations start at 1; the MSD is positive and grows on average.
+    assert!((f(&c["c_g"][0]) - 1.0).abs() < 1e-12);
+    assert!((f(&modes[0]["c"][0]) - 1.0).abs() < 1e-12);
+    let msd = c["msd"].as_array().unwrap();
+    assert!(msd.len() > 10 && msd.iter().all(|g| f(g) > 0.0));
+    assert!(c["d_fit"]["a"]["value"].is_number());
+    // S(k): k log-spaced from 2 pi / L to 2 pi / dx; S(k) <= N, S -> N as k -> 0.
+    let k = c["k"].as_array().unwrap();
+    assert_eq!(k.len(), 8);
+    assert!((f(&k[0]) - 2.0 * std::f64::consts::PI / 10.0).abs() < 1e-12);
+    assert!((f(&k[7]) - 2.0 * std::f64::consts::PI).abs() < 1e-12);
+    let s = c["s_k"].as_array().unwrap();
+    for w in s.windows(2) {
+        assert!(f(&w[1]) < f(&w[0]) + 0.2);
+    }
+    // S(k) = (1/N) sum_ij sinc(k r_ij) lies below N, and near 1 at k = 2 pi / dx
+    // where the bonds (length ~ dx) decorrelate.
+    assert!(f(&s[0]) < 8.0 && f(&s[0]) > f(&s[7]));
+    assert!((f(&s[7]) - 1.0).abs() < 0.5, "{}", s[7]);
+    // The group of one trace is that trace.
+    assert_eq!(r["groups"][0]["traces"], 1);
+    assert_eq!(r["groups"][0]["rg2"]["value"], c["rg2"]["value"]);
+}
+
+#[test]
+fn summary_csv_and_plots_are_written() {
+    let d = scratch();
+    chain_run(d.path(), "100", "c.mcap");
+    let out = ok(
+        d.path(),
+        &["analyze", "c.mcap", "--csv", "tables", "--plots", "plots"],
+    );
+    assert!(
+        out.contains("<Rg^2> = ") && out.contains("Rouse p = 7"),
+        "{out}"
+    );
+    for f in [
+        "tables/groups.csv",
+        "tables/rouse.csv",
+        "tables/c-cg.csv",
+        "tables/c-msd.csv",
+        "tables/c-rouse.csv",
+        "tables/c-sk.csv",
+        "plots/fig1-rg2-vs-n.svg",
+        "plots/c-fig2-sk.svg",
+        "plots/c-cg.svg",
+        "plots/c-msd.svg",
+    ] {
+        let text = std::fs::read_to_string(d.path().join(f)).unwrap_or_else(|_| panic!("{f}"));
+        assert!(text.lines().count() > 1, "{f}");
+    }
+    let sk = std::fs::read_to_string(d.path().join("tables/c-sk.csv")).unwrap();
+    assert_eq!(sk.lines().next(), Some("k,s_k"));
+    assert_eq!(sk.lines().count(), 9);
+}
+
+/// Momentum balance on reverse-Poiseuille flow: a 2D solvent (24 x 48, eta = 5,
+/// g = 0.05) at kT = 0 from rest for 4000 steps (about 5 start-up times
+/// `L^2 / (4 pi^2 nu)`), the second half averaged. Tolerances: the measured
+/// `tau_xy` within 5% (rms, of `rho g L/4`) of `rho g (L/4 - y)`, its slope on the
+/// lower half within 5% of `-rho g`; the power-law fit Newtonian (`p` within 0.05
+/// of 1) with `kappa` and the viscosity against shear rate within 5% of `eta`.
+#[test]
+fn reverse_poiseuille_momentum_balance_and_newtonian_fit() {
+    let d = scratch();
+    ok(
+        d.path(),
+        &[
+            "run",
+            "rpf-2d",
+            "--steps",
+            "4000",
+            "--set",
+            "chains.count=0",
+            "--set",
+            "fluid.kt=0.0",
+            "--set",
+            "output.stress=true",
+            "--observe-every",
+            "20",
+            "--frames-every",
+            "0",
+            "--out",
+            "rpf.mcap",
+            "-q",
+        ],
+    );
+    let r = json(
+        d.path(),
+        &["analyze", "rpf.mcap", "--json", "--skip", "0.5"],
+    );
+    let fl = &r["traces"][0]["flow"];
+    assert!(r["traces"][0]["chain"].is_null());
+    let (rho, g, l) = (f(&fl["rho"]), f(&fl["g"]), f(&fl["l"]));
+    assert!((rho - 1.0).abs() < 1e-9 && g == 0.05 && l == 48.0);
+    let b = &fl["balance"];
+    assert!(f(&b["relative"]) < 0.05, "{b}");
+    assert!(
+        (f(&b["slope_lower"]["value"]) / (-rho * g) - 1.0).abs() < 0.05,
+        "{b}"
+    );
+    let fit = &fl["fit"];
+    assert!((f(&fit["p"]["value"]) - 1.0).abs() < 0.05, "{fit}");
+    assert!(
+        (f(&fit["kappa"]["value"]) / 5.0 - 1.0).abs() < 0.05,
+        "{fit}"
+    );
+    let rh = fl["rheology"].as_array().unwrap();
+    assert!(rh.len() >= 8);
+    let mean: f64 = rh.iter().map(|x| f(&x["viscosity"])).sum::<f64>() / rh.len() as f64;
+    assert!((mean / 5.0 - 1.0).abs() < 0.05, "{mean}");
+    // 2D: no N2 and no Psi2.
+    assert!(rh.iter().all(|x| x["psi2"].is_null()));
+    // The profile columns have one entry per slab.
+    let ns = fl["y"].as_array().unwrap().len();
+    assert_eq!(ns, 24);
+    for k in ["vx", "tau_xy", "n1", "n2"] {
+        assert_eq!(fl[k].as_array().unwrap().len(), ns, "{k}");
+    }
+    let plots = ok(
+        d.path(),
+        &["analyze", "rpf.mcap", "--plots", "p", "--skip", "0.5"],
+    );
+    assert!(plots.contains("momentum balance"), "{plots}");
+    for f in [
+        "rpf-fig8-velocity.svg",
+        "rpf-fig10-tau-xy.svg",
+        "rpf-viscosity.svg",
+    ] {
+        assert!(d.path().join("p").join(f).is_file(), "{f}");
+    }
+}
+
+fn refused(dir: &Path, args: &[&str], want: &str) {
+    let o = sdpd(dir, args);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains(want), "{args:?}: {e}");
+    assert!(!e.contains("panicked"), "{e}");
+}
+
+#[test]
+fn bad_input_is_refused_with_exit_2() {
+    let d = scratch();
+    refused(d.path(), &["analyze", "missing.mcap"], "trace missing.mcap");
+    std::fs::write(d.path().join("x.mcap"), "not a trace").unwrap();
+    refused(d.path(), &["analyze", "x.mcap"], "not an MCAP file");
+    // A single chain and a flow cannot be analysed together.
+    chain_run(d.path(), "8", "c.mcap");
+    ok(
+        d.path(),
+        &[
+            "run",
+            "rpf-2d",
+            "--steps",
+            "10",
+            "--observe-every",
+            "5",
+            "--out",
+            "f.mcap",
+            "-q",
+        ],
+    );
+    refused(
+        d.path(),
+        &["analyze", "c.mcap", "f.mcap"],
+        "allowed traces of one kind",
+    );
+    // No observations.
+    ok(
+        d.path(),
+        &[
+            "run",
+            "rpf-2d",
+            "--steps",
+            "2",
+            "--observe-every",
+            "0",
+            "--out",
+            "n.mcap",
+            "-q",
+        ],
+    );
+    refused(d.path(), &["analyze", "n.mcap"], "no /observables");
+    refused(d.path(), &["analyze", "c.mcap", "--skip", "1.5"], "--skip");
+    refused(
+        d.path(),
+        &["sweep", "single-chain", "--beads", "0", "--out", "s"],
+        "--beads",
+    );
+    refused(
+        d.path(),
+        &[
+            "sweep",
+            "single-chain",
+            "--beads",
+            "4",
+            "--seeds",
+            "0",
+            "--out",
+            "s",
+        ],
+        "--seeds",
+    );
+    // A length that does not fit the box fails before anything runs.
+    refused(
+        d.path(),
+        &[
+            "sweep",
+            "single-chain",
+            "--beads",
+            "4,2000",
+            "--set",
+            "box.n=[9,9,9]",
+            "--out",
+            "s",
+        ],
+        "N = 2000",
+    );
+    assert!(!d.path().join("s").join("n4-s1.mcap").exists());
+    refused(
+        d.path(),
+        &["run", "single-chain", "--set", "output.rouse_modes=5000"],
+        "output.rouse_modes",
+    );
+}
+
+#[test]
+fn a_tiny_sweep_runs_every_length_and_seed_and_fits_the_exponents() {
+    let d = scratch();
+    let r = json(
+        d.path(),
+        &[
+            "sweep",
+            "single-chain",
+            "--beads",
+            "3,6",
+            "--seeds",
+            "2",
+            "--jobs",
+            "2",
+            "--steps",
+            "60",
+            "--set",
+            "box.n=[9,9,9]",
+            "--set",
+            "output.observe_every=3",
+            "--set",
+            "output.frames_every=0",
+            "--set",
+            "output.chains=true",
+            "--out",
+            "sw",
+            "--json",
+        ],
+    );
+    let traces = r["traces"].as_array().unwrap();
+    assert_eq!(traces.len(), 4);
+    for (n, s) in [(3, 1), (3, 2), (6, 1), (6, 2)] {
+        assert!(d.path().join(format!("sw/n{n}-s{s}.mcap")).is_file());
+    }
+    let g = r["groups"].as_array().unwrap();
+    assert_eq!(g.len(), 2);
+    assert_eq!(g[0]["beads"], 3);
+    assert_eq!(g[1]["traces"], 2);
+    // The group mean is the mean of its traces.
+    let per: Vec<f64> = traces
+        .iter()
+        .filter(|t| t["chain"]["beads"] == 6)
+        .map(|t| f(&t["chain"]["rg2"]["value"]))
+        .collect();
+    assert_eq!(per.len(), 2);
+    assert!((f(&g[1]["rg2"]["value"]) - (per[0] + per[1]) / 2.0).abs() < 1e-12);
+    // nu from two lengths: the slope of ln Rg^2 between them, halved.
+    let want = (f(&g[1]["rg2"]["value"]) / f(&g[0]["rg2"]["value"])).ln() / (2.0f64).ln() / 2.0;
+    assert!((f(&r["scaling"]["nu_rg"]["value"]) - want).abs() < 1e-12);
+    // The seeds differ, so the runs do.
+    assert_ne!(per[0], per[1]);
+}
