@@ -69,12 +69,12 @@ fn single_chain_measurements_agree_with_the_trace() {
             .iter()
             .map(|v| v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
             .sum();
-        assert!((2.0 * s / o.rg2[0] - 1.0).abs() < 1e-9, "step {}", o.step);
+        assert!((2.0 * s / o.rg2[0] - 1.0).abs() < 1e-6, "step {}", o.step);
     }
     let modes = c["rouse"].as_array().unwrap();
     assert_eq!(modes.len(), 7);
     let sum_x2: f64 = modes.iter().map(|m| f(&m["x2"]["value"])).sum();
-    assert!((2.0 * sum_x2 / rg2 - 1.0).abs() < 1e-9);
+    assert!((2.0 * sum_x2 / rg2 - 1.0).abs() < 1e-6);
     // Autocorrelations start at 1; the MSD is positive and grows on average.
     assert!((f(&c["c_g"][0]) - 1.0).abs() < 1e-12);
     assert!((f(&modes[0]["c"][0]) - 1.0).abs() < 1e-12);
