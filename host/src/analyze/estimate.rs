@@ -255,20 +255,26 @@ pub fn autocorr_vec(series: &[Vec<[f64; 3]>], max_lag: usize) -> Vec<f64> {
 /// Relaxation time of an autocorrelation `c` sampled every `dt`: a straight-line
 /// fit of `ln C = a - t / tau` over the leading points with `C >= 0.1` (up to the
 /// first below 0.1). `tau = -1/slope`, error `err_slope / slope^2`. `None` when
-/// fewer than two points are in the window (the sampling is too coarse) or the
-/// slope is not negative.
+/// `C` never falls below 0.1 within the lags (the run is too short for this
+/// time), when fewer than two points are in the window (the sampling is too
+/// coarse), or when the slope is not negative.
 pub fn relaxation_time(c: &[f64], dt: f64) -> Option<Est> {
     let mut t = Vec::new();
     let mut y = Vec::new();
+    let mut crossed = false;
     for (j, &v) in c.iter().enumerate() {
         if !(0.1..=1.0 + 1e-12).contains(&v) {
             if v > 1.0 {
                 continue;
             }
+            crossed = true;
             break;
         }
         t.push(j as f64 * dt);
         y.push(v.ln());
+    }
+    if !crossed {
+        return None;
     }
     let l = linear_fit(&t, &y)?;
     let b = l.b.value;
@@ -648,6 +654,9 @@ mod tests {
         assert!((tau.value / want - 1.0).abs() < 0.06, "{tau:?} vs {want}");
         // Too coarse a sampling: no points in the window.
         assert!(relaxation_time(&[1.0, 0.01, 0.0], 1.0).is_none());
+        // Too short a run: C never falls below 0.1.
+        assert!(relaxation_time(&[1.0, 0.8, 0.6, 0.4, 0.2], 1.0).is_none());
+        assert!(relaxation_time(&[1.0, 0.8, 0.6, 0.4, 0.2, 0.05], 1.0).is_some());
     }
 
     #[test]

@@ -43,8 +43,9 @@ pub struct ChainResult {
     pub s_k: Vec<f64>,
     /// `nu` from the `S(k)` slope on `1/Rg < k < 1/b` (`b` = rms bond length).
     pub nu_sk: Option<Est>,
-    /// Bond length `b` of the `S(k)` window `k < 1/b`: the lattice spacing `dx`
-    /// (the bond length at rest).
+    /// Bond length `b` of the `S(k)` window `k < 1/b`: `sqrt(<Re^2> / (N - 1))`,
+    /// the rms bond length of an ideal chain of this size (an overestimate for a
+    /// swollen chain, so the window errs on the narrow side).
     pub b: f64,
 }
 
@@ -262,7 +263,10 @@ fn chains(t: &TraceData, obs: &[&super::data::Obs], dt_obs: f64) -> ChainResult 
     let mut k = Vec::new();
     let mut s_k = Vec::new();
     let mut nu_sk = None;
-    let b = cfg.dx as f64;
+    // Bond length of the S(k) window: the rms bond length of an ideal chain with
+    // this <Re^2>; for a swollen chain it is an overestimate (a narrower window).
+    let nb = spec.lattice.beads.saturating_sub(1).max(1) as f64;
+    let b = (re2.value / nb).sqrt();
     let sks: Vec<&Vec<Vec<f64>>> = obs.iter().filter_map(|o| o.sk.as_ref()).collect();
     if sks.len() == obs.len()
         && let Some(ks) = obs.first().and_then(|o| o.k.clone())

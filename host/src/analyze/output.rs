@@ -104,7 +104,7 @@ pub fn summary(r: &Report) -> String {
         let sc = &r.scaling;
         let _ = writeln!(
             s,
-            "scaling: nu(Rg) = {}, nu(Re) = {}, D ~ N^{}, tau_G ~ N^{}, tau_p ~ (N/p)^{}, tau_p ~ (p <X_p^2>)^(1/2 * {})",
+            "scaling: nu(Rg) = {}, nu(Re) = {}, D ~ N^({}), tau_G ~ N^({}), tau_p ~ (N/p)^({}), tau_p ~ [(p <X_p^2>)^(1/2)]^({})",
             oe(&sc.nu_rg),
             oe(&sc.nu_re),
             oe(&sc.d_exponent),
