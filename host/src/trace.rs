@@ -342,6 +342,14 @@ impl Trace {
                 tau_xy: self.stress.iter().map(|s| num(s.tau_xy())).collect(),
                 n1: self.stress.iter().map(|s| num(s.n1())).collect(),
                 n2: self.stress.iter().map(|s| num(s.n2())).collect(),
+                sigma_diag: self
+                    .stress
+                    .iter()
+                    .map(|s| {
+                        let m = s.stress();
+                        [num(m[(0, 0)]), num(m[(1, 1)]), num(m[(2, 2)])]
+                    })
+                    .collect(),
             })
         } else {
             None
@@ -539,6 +547,7 @@ struct StressColumns {
     tau_xy: Vec<f64>,
     n1: Vec<f64>,
     n2: Vec<f64>,
+    sigma_diag: Vec<[f64; 3]>,
 }
 
 fn palette(c: usize) -> (f64, f64, f64) {
@@ -715,7 +724,9 @@ pub fn profiles_schema() -> Value {
                 "description": "number density of each kind in each slab: density[kind][slab], per unit volume (area in 2D)"},
             "tau_xy": {"type": "array", "items": number(), "description": "Irving-Kirkwood shear stress of each slab, sigma_yx = -(sum m u_y u_x + sum r_y f_x)/V (output.stress)"},
             "n1": {"type": "array", "items": number(), "description": "first normal-stress difference sigma_xx - sigma_yy of each slab (output.stress)"},
-            "n2": {"type": "array", "items": number(), "description": "second normal-stress difference sigma_yy - sigma_zz of each slab (output.stress)"}
+            "n2": {"type": "array", "items": number(), "description": "second normal-stress difference sigma_yy - sigma_zz of each slab (output.stress)"},
+            "sigma_diag": {"type": "array", "items": {"type": "array", "items": number(), "minItems": 3, "maxItems": 3},
+                "description": "diagonal [sigma_xx, sigma_yy, sigma_zz] of the Irving-Kirkwood stress of each slab (minus the pressure tensor; output.stress)"}
         }
     })
 }

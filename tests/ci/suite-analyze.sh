@@ -55,6 +55,7 @@ for path in sys.argv[1:]:
             else:
                 n = len(doc["y"])
                 assert len(doc["tau_xy"]) == n and len(doc["n1"]) == n and len(doc["n2"]) == n
+                assert len(doc["sigma_diag"]) == n and len(doc["sigma_diag"][0]) == 3
         assert seen["/observables"] >= 20 and seen["/profiles"] >= 20, seen
         print(f"   {path.split('/')[-1]}: {seen}")
 PY
@@ -69,7 +70,7 @@ for k in ("rg2", "re2", "c_g", "msd", "d_fit", "rouse", "k", "s_k"):
     assert c.get(k) is not None, k
 assert len(c["rouse"]) == 3 and len(c["k"]) == 5
 f = json.load(open(sys.argv[2]))["traces"][0]["flow"]
-for k in ("vx", "fit", "tau_xy", "n1", "n2", "balance", "rheology", "density"):
+for k in ("vx", "fit", "tau_xy", "n1", "n2", "sigma_diag", "balance", "rheology", "density"):
     assert f.get(k) is not None, k
 print("   fields present")
 PY

@@ -51,6 +51,9 @@ pub struct Prof {
     /// `N2` per slab.
     #[serde(default)]
     pub n2: Option<Vec<f64>>,
+    /// `[sigma_xx, sigma_yy, sigma_zz]` per slab.
+    #[serde(default)]
+    pub sigma_diag: Option<Vec<[f64; 3]>>,
 }
 
 /// A trace read for analysis.

@@ -92,6 +92,9 @@ pub struct FlowResult {
     pub n1: Vec<Est>,
     /// `N2` per slab (3D; in 2D `sigma_zz = 0` and `N2` is just `sigma_yy`).
     pub n2: Vec<Est>,
+    /// Diagonal stresses `sigma_aa` per slab relative to the mean isotropic stress
+    /// over the box (`sigma_aa - <tr sigma>/3`: the pressure removed), `[xx, yy, zz]`.
+    pub sigma_diag: [Vec<Est>; 3],
     /// The momentum balance, when the trace has stresses.
     pub balance: Option<Balance>,
     /// Viscosity and normal-stress coefficients against shear rate.
@@ -366,6 +369,29 @@ fn flow(t: &TraceData, prof: &[&super::data::Prof], g: f64) -> FlowResult {
     let tau_xy = col(|p| p.tau_xy.as_ref());
     let n1 = col(|p| p.n1.as_ref());
     let n2 = col(|p| p.n2.as_ref());
+    let diag: Option<Vec<&Vec<[f64; 3]>>> = prof.iter().map(|p| p.sigma_diag.as_ref()).collect();
+    let mut sigma_diag: [Vec<Est>; 3] = Default::default();
+    if let Some(d) = diag {
+        let dims = cfg.dim as usize;
+        // The isotropic part: the mean of tr(sigma)/dim over slabs and time.
+        let mut iso = 0.0;
+        let mut cnt = 0usize;
+        for frame in &d {
+            for s in frame.iter() {
+                iso += s[..dims].iter().sum::<f64>() / dims as f64;
+                cnt += 1;
+            }
+        }
+        let iso = iso / cnt.max(1) as f64;
+        for (a, out) in sigma_diag.iter_mut().enumerate().take(dims) {
+            let rows: Vec<Vec<f64>> = d
+                .iter()
+                .map(|frame| frame.iter().map(|s| s[a] - iso).collect())
+                .collect();
+            let refs: Vec<Option<&Vec<f64>>> = rows.iter().map(Some).collect();
+            *out = columns(&refs).unwrap_or_default();
+        }
+    }
     let mut balance = None;
     let mut rheology = Vec::new();
     if tau_xy.len() == ns && ns >= 4 {
@@ -411,6 +437,7 @@ fn flow(t: &TraceData, prof: &[&super::data::Prof], g: f64) -> FlowResult {
         tau_xy,
         n1,
         n2,
+        sigma_diag,
         balance,
         rheology,
     }

@@ -300,6 +300,9 @@ pub fn write_csv(r: &Report, dir: &Path) -> Result<()> {
                     get(&f.n1),
                     get(&f.n2)
                 );
+                for d in &f.sigma_diag {
+                    let _ = write!(s, ",{}", get(d));
+                }
                 for d in &f.density {
                     let _ = write!(s, ",{}", get(d));
                 }
@@ -365,7 +368,8 @@ fn power_series(name: &str, pts: &[(f64, f64, f64)]) -> Vec<Series> {
 /// `fig6-tau-p-vs-mode-size.svg`; per trace: `<stem>-fig2-sk.svg`, `<stem>-cg.svg`,
 /// `<stem>-msd.svg`, and for flows `<stem>-fig8-velocity.svg`,
 /// `<stem>-fig9-density.svg`, `<stem>-fig10-tau-xy.svg`,
-/// `<stem>-fig12-normal-stress.svg`, `<stem>-viscosity.svg`.
+/// `<stem>-fig11-normal-stresses.svg`, `<stem>-fig12-normal-stress.svg`,
+/// `<stem>-viscosity.svg`.
 pub fn write_plots(r: &Report, dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).input(format!("--plots {}: cannot create", dir.display()))?;
     let g = &r.groups;
@@ -651,6 +655,29 @@ fn flow_plots(dir: &Path, st: &str, f: &FlowResult) -> Result<()> {
             )
             .svg(),
         )?;
+        if !f.sigma_diag[0].is_empty() {
+            let names = ["sigma_xx", "sigma_yy", "sigma_zz"];
+            let s: Vec<Series> = f
+                .sigma_diag
+                .iter()
+                .zip(names)
+                .filter(|(v, _)| !v.is_empty())
+                .map(|(v, n)| Series::points(n, norm(v)))
+                .collect();
+            write(
+                dir,
+                &format!("{st}-fig11-normal-stresses.svg"),
+                &plot(
+                    "Normal stresses minus the mean pressure, / (rho g L/4)",
+                    "y / L",
+                    "(sigma_aa - <tr sigma>/dim) / (rho g L/4)",
+                    false,
+                    false,
+                    s,
+                )
+                .svg(),
+            )?;
+        }
         let rh = |g: fn(&super::estimate::Rheo) -> f64| -> Vec<(f64, f64, f64)> {
             f.rheology
                 .iter()
