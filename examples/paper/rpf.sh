@@ -4,7 +4,7 @@
 # Irving-Kirkwood stresses, then the profiles, power-law fits, momentum balance,
 # viscosity and normal-stress coefficients, and bead-density peaks.
 #
-#   examples/paper/rpf.sh quick [OUT]   # 9 x 73 x 9 sites, 4000 steps (second half averaged)
+#   examples/paper/rpf.sh quick [OUT]   # 9 x 73 x 9 sites, 16000 steps (second half averaged)
 #   examples/paper/rpf.sh paper [OUT]   # 29 x 73 x 15 sites, 10^6 steps (Table 2)
 #
 # Writes OUT/ (default runs/rpf-<size>): one trace per scene, report.json,
@@ -16,7 +16,7 @@ size=${1:-quick}
 out=${2:-runs/rpf-$size}
 sdpd=${SDPD:-sdpd}
 case $size in
-quick) box=[9,73,9]; sites=5913; steps=4000; every=20; skip=0.5 ;;
+quick) box=[9,73,9]; sites=5913; steps=16000; every=40; skip=0.5 ;;
 paper) box=[29,73,15]; sites=31755; steps=1000000; every=2500; skip=0.2 ;;
 *) echo "usage: $0 quick|paper [OUT]" >&2; exit 2 ;;
 esac
