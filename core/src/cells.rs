@@ -163,7 +163,8 @@ impl CellGrid {
         let stencil: &[[i32; 3]] = if self.dim == 3 { &STENCIL3 } else { &STENCIL2 };
         let end = |c: usize| if c + 1 < nc { start[c + 1] } else { n } as usize;
         let [nx, ny, nz] = self.n;
-        for c in cells.start..cells.end.min(nc) {
+        let last = if cells.end < nc { cells.end } else { nc };
+        for c in cells.start..last {
             let (ix, iy, iz) = (c / (ny * nz), (c / nz) % ny, c % nz);
             let cell = &order[start[c] as usize..end(c)];
             // Same cell: each unordered pair once.

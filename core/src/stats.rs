@@ -41,7 +41,10 @@ impl<const B: usize> Default for BlockAverage<B> {
 }
 
 impl<const B: usize> BlockAverage<B> {
-    const EVEN: () = assert!(B >= 2 && B.is_multiple_of(2), "B must be even and at least 2");
+    const EVEN: () = assert!(
+        B >= 2 && B.is_multiple_of(2),
+        "B must be even and at least 2"
+    );
 
     /// An empty average (blocks of one sample).
     pub const fn new() -> Self {

@@ -576,6 +576,7 @@ fn cmd_scenes(a: &ScenesArgs) -> Result<()> {
 
 /// Run the command line; returns the exit code.
 pub fn main() -> i32 {
+    quiet_on_closed_stdout();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
@@ -606,6 +607,26 @@ pub fn main() -> i32 {
             f.code as i32
         }
     }
+}
+
+/// `sdpd check x | head` closes stdout early: end quietly as a program killed by
+/// SIGPIPE would (exit 141) instead of panicking in `println!`. Every command
+/// prints to stdout only after its files are complete (a run's summary comes after
+/// the trace and checkpoint are finished), so nothing is lost.
+fn quiet_on_closed_stdout() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let payload = info.payload();
+        let msg = payload
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| payload.downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if msg.starts_with("failed printing to stdout") {
+            std::process::exit(141);
+        }
+        default(info)
+    }));
 }
 
 fn install_signal_handler() {

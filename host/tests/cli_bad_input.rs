@@ -353,3 +353,29 @@ fn usage_errors_exit_2() {
         assert!(h.contains("Example"), "{cmd} --help has no examples");
     }
 }
+
+#[test]
+fn a_closed_stdout_ends_quietly_without_a_panic() {
+    for args in [
+        &["check", "default", "--trial-steps", "0"][..],
+        &["scenes", "show", "default"][..],
+        &["scenes"][..],
+    ] {
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_sdpd"))
+            .args(args)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("sdpd starts");
+        // Close the reading end before sdpd writes (it is still starting up).
+        drop(child.stdout.take());
+        let out = child.wait_with_output().expect("sdpd ends");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(
+            matches!(out.status.code(), Some(0) | Some(141)),
+            "{args:?}: {:?}",
+            out.status
+        );
+    }
+}
