@@ -20,6 +20,16 @@ use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 use sdpd::kernel::KernelKind;
 use sdpd::noise::{NoiseVariant, NormalMethod};
+
+/// The normal methods a valid scene may name: a micromath build refuses
+/// box-muller (its approximate ln, sin and cos bias the variance).
+fn valid_normals() -> Vec<NormalMethod> {
+    NormalMethod::ALL
+        .iter()
+        .copied()
+        .filter(|&m| !(sdpd::BACKEND == "micromath" && m == NormalMethod::BoxMuller))
+        .collect()
+}
 use sdpd::scene::{Lattice, Placement};
 use sdpd::{
     BodyForce, Builder, Chain, Config, ParamError, Params, Particle, Real, Sim, StepError, Vec3,
@@ -50,7 +60,7 @@ prop_compose! {
         eta in prop_oneof![Just(0.0), 0.0f64..50.0],
         kt in prop_oneof![Just(0.0), 0.0f64..10.0],
         noise in prop::sample::select(NoiseVariant::ALL.to_vec()),
-        normals in prop::sample::select(NormalMethod::ALL.to_vec()),
+        normals in prop::sample::select(valid_normals()),
         lambda in 0.0f64..=1.0,
         seed in any::<u64>(),
     ) -> Model {
