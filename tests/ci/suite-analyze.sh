@@ -5,18 +5,12 @@
 # (additionalProperties is false, so a new field must be in the schema), then
 # `sdpd analyze --json` read back and checked for its fields, and the quick paper
 # recipes' argument checking. Uses tests/ci/.venv (mcap from requirements.txt,
-# jsonschema installed here, as in suite-cli.sh).
+# jsonschema from the same file).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$(pwd)
 
-venv=tests/ci/.venv
-if [ ! -x "$venv/bin/python" ]; then
-  python3 -m venv "$venv"
-fi
-"$venv/bin/pip" install -q --disable-pip-version-check -r tests/ci/requirements.txt
-"$venv/bin/python" -c 'import jsonschema' 2>/dev/null \
-  || "$venv/bin/pip" install -q --disable-pip-version-check 'jsonschema==4.23.0'
+. tests/ci/venv.sh
 
 cargo build --quiet --release --locked -p sdpd-cli
 sdpd="${CARGO_TARGET_DIR:-$root/target}/release/sdpd"

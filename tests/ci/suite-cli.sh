@@ -6,19 +6,13 @@
 #     mcap==1.6.0 from requirements.txt) checks channels, schemas, message counts,
 #     point clouds, the metadata and end records, and validates every /observables
 #     and /profiles message against the JSON Schema stored in the trace
-#     (`jsonschema`, installed into the same venv here);
+#     (`jsonschema`, from the same file);
 #  3. `sdpd inspect` and `sdpd check` on the result, and a resume from its checkpoint.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$(pwd)
 
-venv=tests/ci/.venv
-if [ ! -x "$venv/bin/python" ]; then
-  python3 -m venv "$venv"
-fi
-"$venv/bin/pip" install -q --disable-pip-version-check -r tests/ci/requirements.txt
-"$venv/bin/python" -c 'import jsonschema' 2>/dev/null \
-  || "$venv/bin/pip" install -q --disable-pip-version-check 'jsonschema==4.23.0'
+. tests/ci/venv.sh
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
