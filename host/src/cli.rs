@@ -298,20 +298,35 @@ fn cmd_run(a: &RunArgs) -> Result<()> {
     warn_build(&spec);
     let out = outputs(&a.out, default_trace(&spec.name));
     check_distinct(&out)?;
+    let threads = crate::parallel::Threads::new(a.exec.threads);
+    run_new(&spec, &src, sizes, &out, a.scene_args.force, threads)
+}
+
+/// Build a loaded scene, check its time step (`force`: accept one above the
+/// binding limit) and run it from step 0 to its `steps` into `out`: what
+/// `sdpd run` and each run of `sdpd sweep` do.
+pub fn run_new(
+    spec: &Spec,
+    src: &Source,
+    sizes: sdpd::Sizes,
+    out: &Outputs,
+    force: bool,
+    threads: crate::parallel::Threads,
+) -> Result<()> {
     let mut store = HeapStore::new(sizes);
-    let mut sim = setup::build(&spec, &src, &mut store)?;
+    let mut sim = setup::build(spec, src, &mut store)?;
     let limits = start_limits(&sim);
-    setup::check_dt(&spec, &src, &limits, a.scene_args.force)?;
-    let toml = to_toml(&spec);
+    setup::check_dt(spec, src, &limits, force)?;
+    let toml = to_toml(spec);
     let job = Job {
-        spec: &spec,
+        spec,
         scene_toml: &toml,
-        scene_hash: physics_hash(&spec),
+        scene_hash: physics_hash(spec),
         until: spec.steps,
         resumed_from: None,
-        threads: crate::parallel::Threads::new(a.exec.threads),
+        threads,
     };
-    run::run(&mut sim, &job, &out).map(|_| ())
+    run::run(&mut sim, &job, out).map(|_| ())
 }
 
 fn cmd_resume(a: &ResumeArgs) -> Result<()> {

@@ -3,12 +3,10 @@
 //! checkpoint), several at a time on threads, then `analyze` on all the traces.
 
 use super::ReportArgs;
+use crate::cli;
 use crate::error::{Failure, Result};
-use crate::render::{physics_hash, to_toml};
-use crate::run::{self, Job, Outputs};
+use crate::run::{self, Outputs};
 use crate::scenefile::parse_set;
-use crate::setup;
-use crate::{HeapStore, cli};
 use clap::Args;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -103,27 +101,21 @@ pub fn plan(a: &SweepArgs) -> Result<Vec<(SweepRun, Sets)>> {
 
 fn one(scene: &str, sets: &[(String, toml::Value)], r: &SweepRun) -> Result<()> {
     let (spec, src, sizes) = cli::load(scene, sets)?;
-    let mut store = HeapStore::new(sizes);
-    let mut sim = setup::build(&spec, &src, &mut store)?;
-    let limits = setup::start_limits(&sim);
-    setup::check_dt(&spec, &src, &limits, false)?;
-    let toml = to_toml(&spec);
-    let job = Job {
-        spec: &spec,
-        scene_toml: &toml,
-        scene_hash: physics_hash(&spec),
-        until: spec.steps,
-        resumed_from: None,
-        // The sweep runs one scene per core already.
-        threads: crate::parallel::Threads::new(1),
-    };
     let out = Outputs {
         trace: r.trace.clone(),
         checkpoint: run::checkpoint_for(&r.trace),
         quiet: true,
         print_hash: false,
     };
-    run::run(&mut sim, &job, &out).map(|_| ())
+    // The sweep runs one scene per core already: one thread each.
+    cli::run_new(
+        &spec,
+        &src,
+        sizes,
+        &out,
+        false,
+        crate::parallel::Threads::new(1),
+    )
 }
 
 /// Run `sdpd sweep`.
