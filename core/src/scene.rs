@@ -114,6 +114,26 @@ impl fmt::Display for SceneError {
 impl core::error::Error for SceneError {}
 
 impl Lattice {
+    /// A lattice of `n` sites with spacing `dx` and jitter `jitter`, all solvent
+    /// (kind 0; chains, when added with struct update, are kind 1), spread placement.
+    ///
+    /// ```
+    /// let l = sdpd::scene::Lattice::solvent([4, 5, 6], 1.0, 0.05);
+    /// assert_eq!((l.sites(), l.chains), (120, 0));
+    /// ```
+    pub const fn solvent(n: [u32; 3], dx: Real, jitter: Real) -> Lattice {
+        Lattice {
+            n,
+            dx,
+            jitter,
+            solvent_kind: 0,
+            bead_kind: 1,
+            chains: 0,
+            beads: 0,
+            placement: Placement::Spread,
+        }
+    }
+
     /// Number of sites.
     pub fn sites(&self) -> u64 {
         self.n[0] as u64 * self.n[1] as u64 * self.n[2] as u64

@@ -10,7 +10,7 @@
 //! on N worker threads (`sdpd_cli::parallel::Threads`; same trajectory).
 
 use sdpd::noise::NoiseVariant;
-use sdpd::scene::{Lattice, Placement};
+use sdpd::scene::Lattice;
 use sdpd::storage::BYTES_PER_PARTICLE;
 use sdpd::{BodyForce, Config, Params};
 use sdpd_cli::HeapStore;
@@ -140,14 +140,9 @@ fn main() {
             cfg.body = BodyForce::ReversePoiseuille { g: 0.01 };
         }
         let lattice = Lattice {
-            n: [n, n, n],
-            dx: 1.0,
-            jitter: 0.05,
-            solvent_kind: 0,
-            bead_kind: 1,
             chains: r.chains,
             beads: 20,
-            placement: Placement::Spread,
+            ..Lattice::solvent([n, n, n], 1.0, 0.05)
         };
         let params = Params::new(&cfg).expect("parameters");
         let sizes = lattice.sizes(params.cells());

@@ -6,7 +6,7 @@
 //! cargo run --release -p sdpd-examples --example scaling -- [--max N] [--header]
 //! ```
 
-use sdpd::scene::{Lattice, Placement};
+use sdpd::scene::Lattice;
 use sdpd::{Config, Params, Real};
 use sdpd_cli::HeapStore;
 use std::time::Instant;
@@ -52,16 +52,7 @@ fn main() {
             break;
         }
         let cfg = Config::reduced(n);
-        let lattice = Lattice {
-            n: [n, n, n],
-            dx: 1.0,
-            jitter: 0.05,
-            solvent_kind: 0,
-            bead_kind: 1,
-            chains: 0,
-            beads: 0,
-            placement: Placement::Spread,
-        };
+        let lattice = Lattice::solvent([n, n, n], 1.0, 0.05);
         let params = Params::new(&cfg).expect("parameters");
         let sizes = lattice.sizes(params.cells());
         let mut store = HeapStore::new(sizes);

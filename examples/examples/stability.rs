@@ -179,14 +179,8 @@ fn scene(case: &Case) -> (Config, Lattice) {
     cfg.dt = 1e-3;
     cfg.seed = 7;
     let mut lattice = Lattice {
-        n,
-        dx: 1.0,
-        jitter: 0.05,
-        solvent_kind: 0,
-        bead_kind: 1,
-        chains: 0,
-        beads: 0,
         placement: Placement::Packed,
+        ..Lattice::solvent(n, 1.0, 0.05)
     };
     match limit {
         Limit::Sound => {}

@@ -32,7 +32,7 @@
 use sdpd::kernel::{Kernel, KernelKind};
 use sdpd::noise::{NoiseVariant, NormalMethod};
 use sdpd::observe::{self, Slab};
-use sdpd::scene::{Lattice, Placement};
+use sdpd::scene::Lattice;
 use sdpd::storage::BYTES_PER_PARTICLE;
 use sdpd::{BodyForce, Builder, Config, Params, Real, Sim, Vec3};
 use sdpd_cli::HeapStore;
@@ -122,16 +122,7 @@ fn rows() -> Vec<Row> {
 }
 
 fn lattice(n: [u32; 3], jitter: Real) -> Lattice {
-    Lattice {
-        n,
-        dx: 1.0,
-        jitter,
-        solvent_kind: 0,
-        bead_kind: 1,
-        chains: 0,
-        beads: 0,
-        placement: Placement::Spread,
-    }
+    Lattice::solvent(n, 1.0, jitter)
 }
 
 /// The configuration of a row on a box of `n` sites (2D when `n[2] == 1`).

@@ -1,7 +1,7 @@
 //! Shared helpers of the validation tests: build simulations from a configuration
 //! and a lattice or a particle list, in leaked heap storage (tests only).
 
-use sdpd::scene::{Lattice, Placement};
+use sdpd::scene::Lattice;
 use sdpd::{BuildError, Builder, Chain, Config, Params, Particle, Real, Sim, Sizes};
 use sdpd_cli::HeapStore;
 
@@ -12,16 +12,7 @@ pub fn leak(s: Sizes) -> &'static mut HeapStore {
 
 /// A lattice of `n` sites with spacing 1, no chains, jitter `jitter`.
 pub fn solvent(n: [u32; 3], jitter: Real) -> Lattice {
-    Lattice {
-        n,
-        dx: 1.0,
-        jitter,
-        solvent_kind: 0,
-        bead_kind: 1,
-        chains: 0,
-        beads: 0,
-        placement: Placement::Spread,
-    }
+    Lattice::solvent(n, 1.0, jitter)
 }
 
 /// Build `lattice` under `cfg` (box lengths are set from the lattice), with
