@@ -97,16 +97,16 @@ impl CellGrid {
     }
 
     /// Bin particles by a stable counting sort: afterwards the particles of cell `c`
-    /// are `order[start[c]..end(c)]` in increasing index. `cell_of` and `order` have
-    /// one entry per particle (`pos.len()`), `start` one per cell.
-    pub fn bin(&self, pos: &[Vec3], cell_of: &mut [u32], order: &mut [u32], start: &mut [u32]) {
+    /// are `order[start[c]..end(c)]` in increasing index, and `near.x[k]`,
+    /// `near.y[k]`, `near.z[k]` are the coordinates of particle `order[k]` rounded
+    /// to `f32` (the cell-ordered copy the pair scans test candidates on). `near`
+    /// and `order` have one entry per particle (`pos.len()`), `start` one per cell.
+    pub fn bin(&self, pos: &[Vec3], near: NearMut<'_>, order: &mut [u32], start: &mut [u32]) {
         let nc = self.cells();
         let start = &mut start[..nc];
         start.fill(0);
-        for (p, c) in pos.iter().zip(cell_of.iter_mut()) {
-            let k = self.cell_of(p);
-            *c = k as u32;
-            start[k] += 1;
+        for p in pos {
+            start[self.cell_of(p)] += 1;
         }
         let mut acc = 0u32;
         for s in start.iter_mut() {
@@ -116,9 +116,13 @@ impl CellGrid {
         }
         // Place in increasing index: `start[c]` walks to the end of cell c, then is
         // restored by the shift below.
-        for (i, &c) in cell_of[..pos.len()].iter().enumerate() {
-            let s = &mut start[c as usize];
-            order[*s as usize] = i as u32;
+        for (i, p) in pos.iter().enumerate() {
+            let s = &mut start[self.cell_of(p)];
+            let k = *s as usize;
+            order[k] = i as u32;
+            near.x[k] = p.x as f32;
+            near.y[k] = p.y as f32;
+            near.z[k] = p.z as f32;
             *s += 1;
         }
         for c in (1..nc).rev() {
@@ -130,74 +134,197 @@ impl CellGrid {
     /// Visit every pair `(i, j)` with `|r_ij| < cutoff` once, as
     /// `f(i, j, r_ij, r^2)` with `r_ij = r_i - r_j` (minimum image). Pairs come in a
     /// fixed order: cells in index order, the half stencil in the order above, and
-    /// particles in the order of the last [`CellGrid::bin`].
+    /// particles in the order of the last [`CellGrid::bin`], whose `near`, `order`
+    /// and `start` these are.
     #[inline(always)]
     pub fn for_each_pair<F: FnMut(usize, usize, Vec3, Real)>(
         &self,
         pos: &[Vec3],
-        order: &[u32],
-        start: &[u32],
+        bins: Bins<'_>,
         cutoff: Real,
         f: F,
     ) {
-        self.for_each_pair_in(0..self.cells(), pos, order, start, cutoff, f)
+        self.for_each_pair_in(0..self.cells(), pos, bins, cutoff, f)
     }
 
     /// [`CellGrid::for_each_pair`] for the pairs whose first cell (the one the half
     /// stencil starts from) lies in `cells`, in the same order: visiting consecutive
     /// ranges one after the other visits exactly the pairs of the whole grid, in the
     /// whole grid's order.
+    ///
+    /// Candidates are tested in two stages: branch-free on the cell-ordered `f32`
+    /// copy with the cutoff widened by a bound on its rounding error, then exactly,
+    /// on `pos`, for the few that pass. The exact test alone decides, so the pairs
+    /// and their `r_ij` are those of a scan of `pos` alone, bit for bit.
     #[inline(always)]
     pub fn for_each_pair_in<F: FnMut(usize, usize, Vec3, Real)>(
         &self,
         cells: core::ops::Range<usize>,
         pos: &[Vec3],
-        order: &[u32],
-        start: &[u32],
+        bins: Bins<'_>,
         cutoff: Real,
         mut f: F,
     ) {
+        let Bins { near, order, start } = bins;
+        let mut scratch = Scratch::new();
         let n = pos.len() as u32;
         let nc = self.cells();
         let rc2 = cutoff * cutoff;
+        let wide2 = self.widened2(cutoff);
         let stencil: &[[i32; 3]] = if self.dim == 3 { &STENCIL3 } else { &STENCIL2 };
         let end = |c: usize| if c + 1 < nc { start[c + 1] } else { n } as usize;
         let [nx, ny, nz] = self.n;
         let last = if cells.end < nc { cells.end } else { nc };
         for c in cells.start..last {
             let (ix, iy, iz) = (c / (ny * nz), (c / nz) % ny, c % nz);
-            let cell = &order[start[c] as usize..end(c)];
-            // Same cell: each unordered pair once.
-            for (a, &i) in cell.iter().enumerate() {
-                let pi = pos[i as usize];
-                for &j in &cell[a + 1..] {
-                    let rij = pi - pos[j as usize];
-                    let r2 = rij.norm_squared();
-                    if r2 < rc2 {
-                        f(i as usize, j as usize, rij, r2);
-                    }
-                }
-            }
-            for o in stencil {
-                let (jx, sx) = wrap(ix, o[0], nx, self.len[0]);
-                let (jy, sy) = wrap(iy, o[1], ny, self.len[1]);
-                let (jz, sz) = wrap(iz, o[2], nz, self.len[2]);
-                let d = (jx * ny + jy) * nz + jz;
-                // Periodic image of the neighbour cell as seen from cell c.
-                let shift = Vec3::new(sx, sy, sz);
-                let other = &order[start[d] as usize..end(d)];
-                for &i in cell {
-                    let pi = pos[i as usize] - shift;
-                    for &j in other {
-                        let rij = pi - pos[j as usize];
+            let (c0, c1) = (start[c] as usize, end(c));
+            // Segment 0 is the cell itself (each unordered pair once: slots after
+            // `a`), then the half stencil. One loop, so `f` is inlined at one site.
+            for s in 0..=stencil.len() {
+                let (d, shift) = if s == 0 {
+                    (c, [0.0; 3])
+                } else {
+                    let o = stencil[s - 1];
+                    let (jx, sx) = wrap(ix, o[0], nx, self.len[0]);
+                    let (jy, sy) = wrap(iy, o[1], ny, self.len[1]);
+                    let (jz, sz) = wrap(iz, o[2], nz, self.len[2]);
+                    ((jx * ny + jy) * nz + jz, [sx, sy, sz])
+                };
+                // Periodic image of the neighbour cell as seen from cell c (a zero
+                // shift leaves a position unchanged).
+                let shift = Vec3::new(shift[0], shift[1], shift[2]);
+                let shift32 = [shift.x as f32, shift.y as f32, shift.z as f32];
+                let (d0, d1) = (start[d] as usize, end(d));
+                for a in c0..c1 {
+                    let i = order[a] as usize;
+                    let pi = pos[i] - shift;
+                    let qi = [
+                        near.x[a] - shift32[0],
+                        near.y[a] - shift32[1],
+                        near.z[a] - shift32[2],
+                    ];
+                    let from = if s == 0 { a + 1 } else { d0 };
+                    scan(&mut scratch, qi, near, from..d1, wide2, |b| {
+                        let j = order[b] as usize;
+                        let rij = pi - pos[j];
                         let r2 = rij.norm_squared();
                         if r2 < rc2 {
-                            f(i as usize, j as usize, rij, r2);
+                            f(i, j, rij, r2);
                         }
-                    }
+                    });
                 }
             }
         }
+    }
+
+    /// The squared cutoff of the `f32` candidate test: `cutoff` widened by more than
+    /// the rounding error of an `f32` separation in this box. Positions lie in
+    /// `[0, L)` and shifts are `0` or `±L`, so each of the three roundings (two
+    /// coordinates and the shift) and the two subtractions errs by at most
+    /// `2 L_max 2^-24` per axis; `16 sqrt(3) L_max 2^-24` bounds the error of the
+    /// length with room to spare, and the relative slack covers the squaring.
+    fn widened2(&self, cutoff: Real) -> f32 {
+        let mut lmax: Real = 0.0;
+        for a in 0..self.dim as usize {
+            if self.len[a] > lmax {
+                lmax = self.len[a];
+            }
+        }
+        let margin = 16.0 * 1.75 * lmax / 16_777_216.0;
+        let w = (cutoff + margin) as f32;
+        w * w * (1.0 + 1.0 / 1_048_576.0)
+    }
+}
+
+/// The cell-ordered `f32` coordinates a pair scan tests candidates on, one array
+/// per axis (so the distance test runs in SIMD lanes).
+#[derive(Clone, Copy, Debug)]
+pub struct Near<'s> {
+    /// x of each slot.
+    pub x: &'s [f32],
+    /// y of each slot.
+    pub y: &'s [f32],
+    /// z of each slot.
+    pub z: &'s [f32],
+}
+
+/// [`Near`], to fill.
+#[derive(Debug)]
+pub struct NearMut<'s> {
+    /// x of each slot.
+    pub x: &'s mut [f32],
+    /// y of each slot.
+    pub y: &'s mut [f32],
+    /// z of each slot.
+    pub z: &'s mut [f32],
+}
+
+/// The binning of one evaluation ([`CellGrid::bin`]): the `f32` positions in cell
+/// order, the cell order (storage index per slot) and each cell's first slot.
+#[derive(Clone, Copy, Debug)]
+pub struct Bins<'s> {
+    /// `f32` coordinates of each slot.
+    pub near: Near<'s>,
+    /// Storage index of each slot.
+    pub order: &'s [u32],
+    /// First slot of each cell.
+    pub start: &'s [u32],
+}
+
+const BLOCK: usize = 64;
+
+/// Per-scan work space, made once per pass.
+struct Scratch {
+    r2: [f32; BLOCK],
+    hits: [u32; BLOCK],
+}
+
+impl Scratch {
+    fn new() -> Self {
+        Scratch {
+            r2: [0.0; BLOCK],
+            hits: [0; BLOCK],
+        }
+    }
+}
+
+/// Hand every slot `b` in `range` whose `f32` position lies within `sqrt(wide2)` of
+/// `q` to `hit`, in increasing order. A block of squared distances is computed in
+/// one loop over the coordinate arrays (it vectorises), then the slots are kept
+/// without branches (each is written, and kept only if it passes), so a pass rate
+/// near 1/6, typical of a cell scan, costs no mispredicted branches.
+#[inline(always)]
+fn scan<H: FnMut(usize)>(
+    w: &mut Scratch,
+    q: [f32; 3],
+    near: Near<'_>,
+    range: core::ops::Range<usize>,
+    wide2: f32,
+    mut hit: H,
+) {
+    let mut k = range.start;
+    while k < range.end {
+        let stop = if range.end - k > BLOCK {
+            k + BLOCK
+        } else {
+            range.end
+        };
+        let len = stop - k;
+        let (xs, ys, zs) = (&near.x[k..stop], &near.y[k..stop], &near.z[k..stop]);
+        let r2 = &mut w.r2[..len];
+        for t in 0..len {
+            let (dx, dy, dz) = (q[0] - xs[t], q[1] - ys[t], q[2] - zs[t]);
+            r2[t] = dx * dx + dy * dy + dz * dz;
+        }
+        let mut m = 0usize;
+        for (t, &r) in r2.iter().enumerate() {
+            w.hits[m & (BLOCK - 1)] = (k + t) as u32;
+            m += (r < wide2) as usize;
+        }
+        for &b in &w.hits[..m] {
+            hit(b as usize);
+        }
+        k = stop;
     }
 }
 

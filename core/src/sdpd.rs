@@ -18,7 +18,7 @@
 //! [`crate::noise`] divided by `dt`. In 2D the `espanol-revenga` coefficient
 //! `a = 8 eta/5` gives shear viscosity `eta` and bulk viscosity `2 eta/5`.
 
-use crate::cells::{CellGrid, min_image};
+use crate::cells::{Bins, CellGrid, Near, NearMut, min_image};
 use crate::error::{Quantity, StepError};
 use crate::exec::{PairPass, Runner};
 use crate::fene::Bond;
@@ -32,7 +32,9 @@ pub(crate) struct Work<'s> {
     pub dens: &'s mut [Real],
     pub inv_d: &'s mut [Real],
     pub pterm: &'s mut [Real],
-    pub cell_of: &'s mut [u32],
+    pub near_x: &'s mut [f32],
+    pub near_y: &'s mut [f32],
+    pub near_z: &'s mut [f32],
     pub order: &'s mut [u32],
     pub cell_start: &'s mut [u32],
 }
@@ -52,8 +54,7 @@ struct DensityPass<'s> {
     p: &'s Params,
     grid: &'s CellGrid,
     pos: &'s [Vec3],
-    order: &'s [u32],
-    cell_start: &'s [u32],
+    bins: Bins<'s>,
 }
 
 impl PairPass for DensityPass<'_> {
@@ -66,14 +67,10 @@ impl PairPass for DensityPass<'_> {
     #[inline(always)]
     fn visit<F: FnMut(u32, u32, Real)>(&self, cells: core::ops::Range<usize>, mut emit: F) {
         let k = self.p.kernel();
-        self.grid.for_each_pair_in(
-            cells,
-            self.pos,
-            self.order,
-            self.cell_start,
-            k.support(),
-            |i, j, _, r2| emit(i as u32, j as u32, k.w(math::sqrt(r2))),
-        );
+        self.grid
+            .for_each_pair_in(cells, self.pos, self.bins, k.support(), |i, j, _, r2| {
+                emit(i as u32, j as u32, k.w(math::sqrt(r2)))
+            });
     }
 }
 
@@ -87,15 +84,27 @@ pub(crate) fn density<R: Runner>(
     runner: &mut R,
 ) -> Result<(), StepError> {
     let n = st.pos.len();
-    grid.bin(st.pos, w.cell_of, w.order, w.cell_start);
+    let near = NearMut {
+        x: w.near_x,
+        y: w.near_y,
+        z: w.near_z,
+    };
+    grid.bin(st.pos, near, w.order, w.cell_start);
     let dens = &mut w.dens[..n];
     dens.fill(p.kernel().w(0.0));
     let pass = DensityPass {
         p,
         grid,
         pos: st.pos,
-        order: &w.order[..n],
-        cell_start: w.cell_start,
+        bins: Bins {
+            near: Near {
+                x: &w.near_x[..n],
+                y: &w.near_y[..n],
+                z: &w.near_z[..n],
+            },
+            order: &w.order[..n],
+            start: w.cell_start,
+        },
     };
     runner.run(&pass, |i, j, wij| {
         dens[i as usize] += wij;
@@ -154,8 +163,15 @@ pub(crate) fn forces<R: Runner>(
     let dens = Dens {
         pterm: w.pterm,
         inv_d: w.inv_d,
-        order: &w.order[..n],
-        cell_start: w.cell_start,
+        bins: Bins {
+            near: Near {
+                x: &w.near_x[..n],
+                y: &w.near_y[..n],
+                z: &w.near_z[..n],
+            },
+            order: &w.order[..n],
+            start: w.cell_start,
+        },
     };
     let pass = ForcePass {
         p,
@@ -190,8 +206,7 @@ pub(crate) fn forces<R: Runner>(
 pub(crate) struct Dens<'s> {
     pub pterm: &'s [Real],
     pub inv_d: &'s [Real],
-    pub order: &'s [u32],
-    pub cell_start: &'s [u32],
+    pub bins: Bins<'s>,
 }
 
 /// The force pass: the total pair force of every pair within the support.
@@ -283,44 +298,37 @@ fn pairs<const FRICTION: u8, const NOISE: bool, S: FnMut(usize, usize, &Vec3, &V
     let key = StepKey::new(cfg.seed, TAG_PAIR, step);
     let normals = cfg.normals;
     let (pterm, inv_d) = (d.pterm, d.inv_d);
-    grid.for_each_pair_in(
-        cells,
-        st.pos,
-        d.order,
-        d.cell_start,
-        k.support(),
-        |i, j, rij, r2| {
-            let fk = k.f(math::sqrt(r2));
-            let r = math::sqrt(r2);
-            let e = if r > 0.0 { rij / r } else { Vec3::zeros() };
-            let vij = st.vel[i] - st.vel[j];
-            let mut fij = rij * ((pterm[i] + pterm[j]) * fk);
-            let gamma = match FRICTION {
-                MORRIS => {
-                    let g = eta * (inv_d[i] * inv_d[i] + inv_d[j] * inv_d[j]) * fk;
-                    fij -= vij * g;
-                    g
-                }
-                ER => {
-                    let g = er_a * fk * inv_d[i] * inv_d[j];
-                    fij -= (vij + e * e.dot(&vij)) * g;
-                    g
-                }
-                _ => {
-                    let g = central_b * (inv_d[i] * inv_d[i] + inv_d[j] * inv_d[j]) * fk;
-                    fij -= e * (g * e.dot(&vij));
-                    g
-                }
-            };
-            if NOISE {
-                let (a, b) = (st.id[i], st.id[j]);
-                let (lo, hi, sgn) = if a < b { (a, b, 1.0) } else { (b, a, -1.0) };
-                let mut s = key.stream(lo, hi, normals);
-                fij += shape.sample(&mut s, &e) * (sgn * math::sqrt(two_kt_dt * gamma));
+    grid.for_each_pair_in(cells, st.pos, d.bins, k.support(), |i, j, rij, r2| {
+        let fk = k.f(math::sqrt(r2));
+        let r = math::sqrt(r2);
+        let e = if r > 0.0 { rij / r } else { Vec3::zeros() };
+        let vij = st.vel[i] - st.vel[j];
+        let mut fij = rij * ((pterm[i] + pterm[j]) * fk);
+        let gamma = match FRICTION {
+            MORRIS => {
+                let g = eta * (inv_d[i] * inv_d[i] + inv_d[j] * inv_d[j]) * fk;
+                fij -= vij * g;
+                g
             }
-            sink(i, j, &rij, &fij);
-        },
-    );
+            ER => {
+                let g = er_a * fk * inv_d[i] * inv_d[j];
+                fij -= (vij + e * e.dot(&vij)) * g;
+                g
+            }
+            _ => {
+                let g = central_b * (inv_d[i] * inv_d[i] + inv_d[j] * inv_d[j]) * fk;
+                fij -= e * (g * e.dot(&vij));
+                g
+            }
+        };
+        if NOISE {
+            let (a, b) = (st.id[i], st.id[j]);
+            let (lo, hi, sgn) = if a < b { (a, b, 1.0) } else { (b, a, -1.0) };
+            let mut s = key.stream(lo, hi, normals);
+            fij += shape.sample(&mut s, &e) * (sgn * math::sqrt(two_kt_dt * gamma));
+        }
+        sink(i, j, &rij, &fij);
+    });
 }
 
 fn bonds(p: &Params, st: State<'_>, force: &mut [Vec3], step: u64) -> Result<(), StepError> {

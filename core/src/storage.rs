@@ -5,7 +5,8 @@
 //! capacity. Per particle it holds id, kind, two positions, two velocities and two
 //! forces (the current state and the one being computed, swapped when a step
 //! succeeds, so a failed step leaves the last good state), number density, `1/d`,
-//! `p/d^2`, a cell index and a slot of the cell order: 181 bytes in f64, 97 in f32.
+//! `p/d^2`, its `f32` position in cell order and a slot of the cell order: 189
+//! bytes in f64, 105 in f32.
 
 use crate::fene::Bond;
 use crate::sdpd::{State, Work};
@@ -44,8 +45,12 @@ impl Sizes {
 }
 
 /// Storage bytes per particle.
-pub const BYTES_PER_PARTICLE: usize =
-    4 + 1 + 6 * core::mem::size_of::<Vec3>() + 3 * core::mem::size_of::<Real>() + 4 + 4;
+pub const BYTES_PER_PARTICLE: usize = 4
+    + 1
+    + 6 * core::mem::size_of::<Vec3>()
+    + 3 * core::mem::size_of::<Real>()
+    + 3 * core::mem::size_of::<f32>()
+    + 4;
 
 /// Storage the caller hands in. Every per-particle slice has the same length, the
 /// particle capacity.
@@ -63,7 +68,10 @@ pub struct Slices<'a> {
     pub dens: &'a mut [Real],
     pub inv_d: &'a mut [Real],
     pub pterm: &'a mut [Real],
-    pub cell_of: &'a mut [u32],
+    /// The cell-ordered `f32` coordinates of the last binning ([`crate::cells::Near`]).
+    pub near_x: &'a mut [f32],
+    pub near_y: &'a mut [f32],
+    pub near_z: &'a mut [f32],
     pub order: &'a mut [u32],
     /// One entry per cell.
     pub cell_start: &'a mut [u32],
@@ -106,7 +114,9 @@ impl Slices<'_> {
             dens: self.dens,
             inv_d: self.inv_d,
             pterm: self.pterm,
-            cell_of: self.cell_of,
+            near_x: self.near_x,
+            near_y: self.near_y,
+            near_z: self.near_z,
             order: self.order,
             cell_start: self.cell_start,
         };
@@ -137,7 +147,9 @@ impl Slices<'_> {
             ("dens", self.dens.len()),
             ("inv_d", self.inv_d.len()),
             ("pterm", self.pterm.len()),
-            ("cell_of", self.cell_of.len()),
+            ("near_x", self.near_x.len()),
+            ("near_y", self.near_y.len()),
+            ("near_z", self.near_z.len()),
             ("order", self.order.len()),
         ];
         lens.into_iter().find(|&(_, l)| l != n)
@@ -158,7 +170,7 @@ pub struct Owned<const N: usize, const C: usize, const B: usize, const K: usize>
     dens: [Real; N],
     inv_d: [Real; N],
     pterm: [Real; N],
-    cell_of: [u32; N],
+    near: [[f32; N]; 3],
     order: [u32; N],
     cell_start: [u32; C],
     bonds: [Bond; B],
@@ -183,7 +195,7 @@ impl<const N: usize, const C: usize, const B: usize, const K: usize> Owned<N, C,
             dens: [0.0; N],
             inv_d: [0.0; N],
             pterm: [0.0; N],
-            cell_of: [0; N],
+            near: [[0.0; N]; 3],
             order: [0; N],
             cell_start: [0; C],
             bonds: [Bond { a: 0, b: 0 }; B],
@@ -196,6 +208,7 @@ impl<const N: usize, const C: usize, const B: usize, const K: usize> Owned<N, C,
         let [pos, pos_next] = &mut self.pos;
         let [vel, vel_next] = &mut self.vel;
         let [force, force_next] = &mut self.force;
+        let [near_x, near_y, near_z] = &mut self.near;
         Slices {
             id: &mut self.id,
             kind: &mut self.kind,
@@ -208,7 +221,9 @@ impl<const N: usize, const C: usize, const B: usize, const K: usize> Owned<N, C,
             dens: &mut self.dens,
             inv_d: &mut self.inv_d,
             pterm: &mut self.pterm,
-            cell_of: &mut self.cell_of,
+            near_x,
+            near_y,
+            near_z,
             order: &mut self.order,
             cell_start: &mut self.cell_start,
             bonds: &mut self.bonds,

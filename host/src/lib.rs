@@ -35,7 +35,7 @@ pub struct HeapStore {
     kind: Vec<u8>,
     vecs: [Vec<Vec3>; 6],
     reals: [Vec<Real>; 3],
-    cell_of: Vec<u32>,
+    near: [Vec<f32>; 3],
     order: Vec<u32>,
     cell_start: Vec<u32>,
     bonds: Vec<Bond>,
@@ -53,7 +53,7 @@ impl HeapStore {
             kind: vec![0; n],
             vecs: [v(), v(), v(), v(), v(), v()],
             reals: [r(), r(), r()],
-            cell_of: vec![0; n],
+            near: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
             order: vec![0; n],
             cell_start: vec![0; s.cells],
             bonds: vec![Bond::default(); s.bonds],
@@ -65,6 +65,7 @@ impl HeapStore {
     pub fn slices(&mut self) -> Slices<'_> {
         let [pos, pos_next, vel, vel_next, force, force_next] = &mut self.vecs;
         let [dens, inv_d, pterm] = &mut self.reals;
+        let [near_x, near_y, near_z] = &mut self.near;
         Slices {
             id: &mut self.id,
             kind: &mut self.kind,
@@ -77,7 +78,9 @@ impl HeapStore {
             dens,
             inv_d,
             pterm,
-            cell_of: &mut self.cell_of,
+            near_x: &mut near_x[..],
+            near_y: &mut near_y[..],
+            near_z: &mut near_z[..],
             order: &mut self.order,
             cell_start: &mut self.cell_start,
             bonds: &mut self.bonds,

@@ -2,7 +2,7 @@
 //! positions in 2D and 3D.
 
 use proptest::prelude::*;
-use sdpd::cells::{CellGrid, min_image};
+use sdpd::cells::{Bins, CellGrid, Near, NearMut, min_image};
 use sdpd::{Real, Vec3};
 
 fn brute(pos: &[Vec3], len: &[Real; 3], rc: Real) -> Vec<(usize, usize, Vec3)> {
@@ -18,20 +18,41 @@ fn brute(pos: &[Vec3], len: &[Real; 3], rc: Real) -> Vec<(usize, usize, Vec3)> {
     out
 }
 
+fn near_mut(near: &mut [Vec<f32>; 3]) -> NearMut<'_> {
+    let [x, y, z] = near;
+    NearMut { x, y, z }
+}
+
 fn check(dim: u8, len: [Real; 3], rc: Real, pos: &[Vec3]) {
     let grid = CellGrid::new(dim, len, rc);
     let n = pos.len();
-    let mut cell_of = vec![0u32; n];
+    let mut near = [vec![0.0f32; n], vec![0.0f32; n], vec![0.0f32; n]];
     let mut order = vec![0u32; n];
     let mut start = vec![0u32; grid.cells()];
-    grid.bin(pos, &mut cell_of, &mut order, &mut start);
+    grid.bin(pos, near_mut(&mut near), &mut order, &mut start);
+    let cell_of: Vec<usize> = pos.iter().map(|p| grid.cell_of(p)).collect();
     // Binning is a stable counting sort: cells in order, particles increasing.
     for w in order.windows(2) {
         let (a, b) = (w[0] as usize, w[1] as usize);
         assert!(cell_of[a] < cell_of[b] || (cell_of[a] == cell_of[b] && a < b));
     }
     let mut found = Vec::new();
-    grid.for_each_pair(pos, &order, &start, rc, |i, j, r, r2| {
+    // The f32 copy is the position of each slot, in cell order.
+    for (k, &i) in order.iter().enumerate() {
+        let p = pos[i as usize];
+        let got = [near[0][k], near[1][k], near[2][k]];
+        assert_eq!(got, [p.x as f32, p.y as f32, p.z as f32]);
+    }
+    let bins = Bins {
+        near: Near {
+            x: &near[0],
+            y: &near[1],
+            z: &near[2],
+        },
+        order: &order,
+        start: &start,
+    };
+    grid.for_each_pair(pos, bins, rc, |i, j, r, r2| {
         assert!((r.norm_squared() - r2).abs() <= 1e-12 * r2.max(1.0));
         let (a, b, r) = if i < j { (i, j, r) } else { (j, i, -r) };
         found.push((a, b, r));
@@ -110,4 +131,67 @@ fn particles_on_cell_faces_and_box_edges() {
         }
     }
     check(3, len, 3.0, &pos);
+}
+
+#[test]
+fn pairs_at_the_cutoff_are_decided_by_the_exact_test() {
+    // In a box of 1000 the f32 copy the scans pre-test on errs by ~3e-5, far more
+    // than these pairs' distance from the cutoff: the candidate test must let all of
+    // them through, and the exact test alone decide (no shift inside the box, so the
+    // pair separation is pos[i] - pos[j] exactly).
+    let len: [Real; 3] = [1000.0, 1000.0, 1000.0];
+    let rc: Real = 2.5;
+    let gap: Real = if sdpd_tests::SINGLE { 1e-6 } else { 1e-12 };
+    let mut pos = Vec::new();
+    let mut k = 0u32;
+    for a in 0..12 {
+        for b in 0..12 {
+            for c in 0..12 {
+                // Centres 80 apart, well inside the box; partner on a direction that
+                // varies with k, just inside or just outside the cutoff.
+                let centre = Vec3::new(
+                    20.0 + 80.0 * a as Real + 0.37 * k as Real % 7.0,
+                    20.0 + 80.0 * b as Real,
+                    20.0 + 80.0 * c as Real,
+                );
+                let t = k as Real * 0.618;
+                let u = Vec3::new(t.cos() * 0.6, t.sin() * 0.6, 0.8).normalize();
+                let r = if k % 2 == 0 {
+                    rc * (1.0 - gap)
+                } else {
+                    rc * (1.0 + gap)
+                };
+                pos.push(centre);
+                pos.push(centre + u * r);
+                k += 1;
+            }
+        }
+    }
+    let grid = CellGrid::new(3, len, rc);
+    let n = pos.len();
+    let mut near = [vec![0.0f32; n], vec![0.0f32; n], vec![0.0f32; n]];
+    let mut order = vec![0u32; n];
+    let mut start = vec![0u32; grid.cells()];
+    grid.bin(&pos, near_mut(&mut near), &mut order, &mut start);
+    let bins = Bins {
+        near: Near {
+            x: &near[0],
+            y: &near[1],
+            z: &near[2],
+        },
+        order: &order,
+        start: &start,
+    };
+    let mut found = Vec::new();
+    grid.for_each_pair(&pos, bins, rc, |i, j, r, r2| {
+        assert_eq!(r2, r.norm_squared());
+        found.push((i.min(j), i.max(j)));
+    });
+    found.sort();
+    let expect: Vec<(usize, usize)> = (0..n / 2)
+        .map(|p| (2 * p, 2 * p + 1))
+        .filter(|&(i, j)| (pos[i] - pos[j]).norm_squared() < rc * rc)
+        .collect();
+    assert!(expect.len() > 800, "{} pairs inside", expect.len());
+    assert_eq!(found, expect);
 }

@@ -16,7 +16,8 @@ fn direct_hash(name: &str, steps: u64) -> u64 {
     let (mut id, mut kind) = (vec![0u32; n], vec![0u8; n]);
     let mut v: Vec<Vec<Vec3>> = (0..6).map(|_| vec![Vec3::zeros(); n]).collect();
     let mut r: Vec<Vec<Real>> = (0..3).map(|_| vec![0.0; n]).collect();
-    let (mut cell_of, mut order) = (vec![0u32; n], vec![0u32; n]);
+    let mut near: Vec<Vec<f32>> = (0..3).map(|_| vec![0.0f32; n]).collect();
+    let mut order = vec![0u32; n];
     let mut cell_start = vec![0u32; sz.cells];
     let mut bonds = vec![Bond::default(); sz.bonds];
     let mut chains = vec![Chain::default(); sz.chains];
@@ -24,6 +25,9 @@ fn direct_hash(name: &str, steps: u64) -> u64 {
         unreachable!()
     };
     let [dens, inv_d, pterm] = &mut r[..] else {
+        unreachable!()
+    };
+    let [near_x, near_y, near_z] = &mut near[..] else {
         unreachable!()
     };
     let slices = Slices {
@@ -38,7 +42,9 @@ fn direct_hash(name: &str, steps: u64) -> u64 {
         dens,
         inv_d,
         pterm,
-        cell_of: &mut cell_of,
+        near_x,
+        near_y,
+        near_z,
         order: &mut order,
         cell_start: &mut cell_start,
         bonds: &mut bonds,
