@@ -142,24 +142,36 @@ impl CellGrid {
         pos: &[Vec3],
         bins: Bins<'_>,
         cutoff: Real,
-        f: F,
+        mut f: F,
     ) {
-        self.for_each_pair_in(0..self.cells(), pos, bins, cutoff, f)
+        let all = 0..pos.len();
+        self.for_each_pair_in(
+            0..self.cells(),
+            all,
+            pos,
+            bins,
+            cutoff,
+            |_, _, i, j, r, r2| f(i, j, r, r2),
+        )
     }
 
     /// [`CellGrid::for_each_pair`] for the pairs whose first cell (the one the half
-    /// stencil starts from) lies in `cells`, in the same order: visiting consecutive
-    /// ranges one after the other visits exactly the pairs of the whole grid, in the
-    /// whole grid's order.
+    /// stencil starts from) lies in `cells`, in the same order, as
+    /// `f(a, b, i, j, r_ij, r^2)` with the slots `a`, `b` of particles `i`, `j`.
+    /// Visiting consecutive ranges one after the other visits exactly the pairs of
+    /// the whole grid, in the whole grid's order. Pairs of two cells neither of whose
+    /// slots meets `touch` are skipped: every pair with a slot in `touch` is visited
+    /// (and some without).
     ///
     /// Candidates are tested in two stages: branch-free on the cell-ordered `f32`
     /// copy with the cutoff widened by a bound on its rounding error, then exactly,
     /// on `pos`, for the few that pass. The exact test alone decides, so the pairs
     /// and their `r_ij` are those of a scan of `pos` alone, bit for bit.
     #[inline(always)]
-    pub fn for_each_pair_in<F: FnMut(usize, usize, Vec3, Real)>(
+    pub fn for_each_pair_in<F: FnMut(usize, usize, usize, usize, Vec3, Real)>(
         &self,
         cells: core::ops::Range<usize>,
+        touch: core::ops::Range<usize>,
         pos: &[Vec3],
         bins: Bins<'_>,
         cutoff: Real,
@@ -173,11 +185,16 @@ impl CellGrid {
         let wide2 = self.widened2(cutoff);
         let stencil: &[[i32; 3]] = if self.dim == 3 { &STENCIL3 } else { &STENCIL2 };
         let end = |c: usize| if c + 1 < nc { start[c + 1] } else { n } as usize;
+        let meets = |lo: usize, hi: usize| lo < touch.end && touch.start < hi && lo < hi;
         let [nx, ny, nz] = self.n;
         let last = if cells.end < nc { cells.end } else { nc };
         for c in cells.start..last {
             let (ix, iy, iz) = (c / (ny * nz), (c / nz) % ny, c % nz);
             let (c0, c1) = (start[c] as usize, end(c));
+            if c0 == c1 {
+                continue;
+            }
+            let own = meets(c0, c1);
             // Segment 0 is the cell itself (each unordered pair once: slots after
             // `a`), then the half stencil. One loop, so `f` is inlined at one site.
             for s in 0..=stencil.len() {
@@ -190,11 +207,14 @@ impl CellGrid {
                     let (jz, sz) = wrap(iz, o[2], nz, self.len[2]);
                     ((jx * ny + jy) * nz + jz, [sx, sy, sz])
                 };
+                let (d0, d1) = (start[d] as usize, end(d));
+                if !(own || meets(d0, d1)) {
+                    continue;
+                }
                 // Periodic image of the neighbour cell as seen from cell c (a zero
                 // shift leaves a position unchanged).
                 let shift = Vec3::new(shift[0], shift[1], shift[2]);
                 let shift32 = [shift.x as f32, shift.y as f32, shift.z as f32];
-                let (d0, d1) = (start[d] as usize, end(d));
                 for a in c0..c1 {
                     let i = order[a] as usize;
                     let pi = pos[i] - shift;
@@ -209,7 +229,7 @@ impl CellGrid {
                         let rij = pi - pos[j];
                         let r2 = rij.norm_squared();
                         if r2 < rc2 {
-                            f(i, j, rij, r2);
+                            f(a, b, i, j, rij, r2);
                         }
                     });
                 }

@@ -3,17 +3,19 @@
 //! A step has two pair passes over the cell list: the density sum and the pair
 //! forces. Each is a [`PairPass`]: a computation per pair (the expensive part:
 //! kernel, equation-of-state terms, friction, the pair's random numbers) that only
-//! reads the state, and an `apply` that adds the pair's value to its two particles.
-//! The pairs of any range of cells can be computed anywhere, in any order, on any
-//! thread; what fixes the result is the order in which the values are applied, and
-//! a [`Runner`] must apply them in the pass's own order: cells in index order, the
-//! half stencil, particles in bin order, exactly as [`Serial`] does. A runner that
-//! keeps that contract gives the same bits as [`Serial`], whatever it computes
-//! where, so a trajectory does not depend on the thread count.
+//! reads the state, and the shares of that value its two particles add to their
+//! accumulators. Particles are addressed by their slot in the cell order of the
+//! pass (the slots of a range of cells are a range of slots), and what fixes the
+//! result is the order in which each slot's accumulator receives its shares: the
+//! pass's own order, cells in index order, the half stencil, particles in bin
+//! order, exactly as [`Serial`] delivers them. A runner that keeps that order for
+//! every slot gives the same bits as [`Serial`], whatever it computes where, so a
+//! trajectory does not depend on the thread count.
 //!
 //! The core has only [`Serial`] (it has no threads); the host's multi-threaded
-//! runner computes ranges of cells on worker threads into buffers and applies
-//! the buffers in cell order.
+//! runner gives each thread a range of slots, and each thread visits, in the
+//! pass's order, every pair with a slot in its range (the pairs across two ranges
+//! are computed by both threads) and adds the shares of its own slots.
 
 use core::ops::Range;
 
@@ -21,29 +23,70 @@ use core::ops::Range;
 pub trait PairPass: Sync {
     /// What a pair contributes (a density term, a force).
     type Value: Copy + Send;
+    /// What a slot accumulates (a density, a force).
+    type Acc: Copy + Send;
 
     /// Number of cells.
     fn cells(&self) -> usize;
 
+    /// Number of slots (particles).
+    fn slots(&self) -> usize;
+
+    /// The first slot of cell `c` (`slots()` for `c = cells()`); increasing in `c`.
+    fn first_slot(&self, c: usize) -> usize;
+
     /// Compute the pairs whose first cell is in `cells`, in the pass's order, as
-    /// `emit(i, j, value)`. Pure: reads the state only.
-    fn visit<F: FnMut(u32, u32, Self::Value)>(&self, cells: Range<usize>, emit: F);
+    /// `emit(a, b, value)` with the slots `a`, `b` of the two particles; pairs with
+    /// no slot in `touch` may be left out. Pure: reads the state only.
+    fn visit<F: FnMut(usize, usize, Self::Value)>(
+        &self,
+        cells: Range<usize>,
+        touch: Range<usize>,
+        emit: F,
+    );
+
+    /// Add the first particle's share of `v` to its accumulator.
+    fn add_first(acc: &mut Self::Acc, v: Self::Value);
+
+    /// Add the second particle's share of `v` to its accumulator.
+    fn add_second(acc: &mut Self::Acc, v: Self::Value);
 }
 
-/// Executes pair passes: every pair's value reaches `apply` exactly once, in the
-/// order of `pass.visit(0..pass.cells(), ..)`.
+/// Executes pair passes: the accumulator of every slot receives the shares of all
+/// its pairs, each once, in the order of `pass.visit(0..pass.cells(), ..)`.
 pub trait Runner {
-    /// Run `pass`, handing every pair's value to `apply` in the pass's order.
-    fn run<P: PairPass, A: FnMut(u32, u32, P::Value)>(&mut self, pass: &P, apply: A);
+    /// Run `pass` into `acc`, one initialised accumulator per slot.
+    fn run<P: PairPass>(&mut self, pass: &P, acc: &mut [P::Acc]);
 }
 
-/// Computes and applies each pair in turn on the calling thread.
+/// Computes each pair and adds its shares in turn, on the calling thread.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Serial;
 
 impl Runner for Serial {
     #[inline(always)]
-    fn run<P: PairPass, A: FnMut(u32, u32, P::Value)>(&mut self, pass: &P, apply: A) {
-        pass.visit(0..pass.cells(), apply);
+    fn run<P: PairPass>(&mut self, pass: &P, acc: &mut [P::Acc]) {
+        pass.visit(0..pass.cells(), 0..acc.len(), |a, b, v| {
+            P::add_first(&mut acc[a], v);
+            P::add_second(&mut acc[b], v);
+        });
     }
+}
+
+/// Run `pass` for the slots `slots` only, into `acc` (one accumulator per slot of
+/// `slots`, `acc[0]` for `slots.start`): every pair with a slot in the range is
+/// computed and that slot's share added, in the pass's order, so each of these
+/// accumulators ends exactly as under [`Serial`]. Disjoint ranges can run on
+/// different threads.
+#[inline(always)]
+pub fn run_slots<P: PairPass>(pass: &P, slots: Range<usize>, acc: &mut [P::Acc]) {
+    let (s0, s1) = (slots.start, slots.end);
+    pass.visit(0..pass.cells(), slots, |a, b, v| {
+        if a >= s0 && a < s1 {
+            P::add_first(&mut acc[a - s0], v);
+        }
+        if b >= s0 && b < s1 {
+            P::add_second(&mut acc[b - s0], v);
+        }
+    });
 }

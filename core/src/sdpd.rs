@@ -59,22 +59,90 @@ struct DensityPass<'s> {
 
 impl PairPass for DensityPass<'_> {
     type Value = Real;
+    type Acc = Real;
 
     fn cells(&self) -> usize {
         self.grid.cells()
     }
 
+    fn slots(&self) -> usize {
+        self.pos.len()
+    }
+
+    fn first_slot(&self, c: usize) -> usize {
+        first_slot(&self.bins, self.pos.len(), c)
+    }
+
     #[inline(always)]
-    fn visit<F: FnMut(u32, u32, Real)>(&self, cells: core::ops::Range<usize>, mut emit: F) {
+    fn visit<F: FnMut(usize, usize, Real)>(
+        &self,
+        cells: core::ops::Range<usize>,
+        touch: core::ops::Range<usize>,
+        mut emit: F,
+    ) {
         let k = self.p.kernel();
-        self.grid
-            .for_each_pair_in(cells, self.pos, self.bins, k.support(), |i, j, _, r2| {
-                emit(i as u32, j as u32, k.w(math::sqrt(r2)))
-            });
+        let support = k.support();
+        self.grid.for_each_pair_in(
+            cells,
+            touch,
+            self.pos,
+            self.bins,
+            support,
+            |a, b, _, _, _, r2| emit(a, b, k.w(math::sqrt(r2))),
+        );
+    }
+
+    #[inline(always)]
+    fn add_first(acc: &mut Real, v: Real) {
+        *acc += v;
+    }
+
+    #[inline(always)]
+    fn add_second(acc: &mut Real, v: Real) {
+        *acc += v;
     }
 }
 
-/// Bin the particles and compute densities, `1/d` and `p/d^2`.
+/// The first slot of cell `c` (`n` past the last cell).
+fn first_slot(bins: &Bins<'_>, n: usize, c: usize) -> usize {
+    if c < bins.start.len() {
+        bins.start[c] as usize
+    } else {
+        n
+    }
+}
+
+/// Move `vals` from slot order to particle order in place: `vals[order[k]]`
+/// becomes the old `vals[k]`. The top bit of each `order` entry marks a visited
+/// slot while the cycles are followed, and is cleared again (particle indices are
+/// below 2^31: [`crate::Params::new`] and the builders bound the count).
+fn to_particle_order<T: Copy>(vals: &mut [T], order: &mut [u32]) {
+    const SEEN: u32 = 1 << 31;
+    let n = vals.len();
+    for k in 0..n {
+        if order[k] & SEEN != 0 {
+            continue;
+        }
+        // Follow the cycle k -> order[k] -> ...: carry the value leaving each slot.
+        let mut carry = vals[k];
+        let mut at = k;
+        loop {
+            let to = (order[at] & !SEEN) as usize;
+            order[at] |= SEEN;
+            core::mem::swap(&mut vals[to], &mut carry);
+            at = to;
+            if order[at] & SEEN != 0 {
+                break;
+            }
+        }
+    }
+    for o in &mut order[..n] {
+        *o &= !SEEN;
+    }
+}
+
+/// Bin the particles and compute densities (particle order), and `1/d` and `p/d^2`
+/// (slot order, as the force pass reads them).
 pub(crate) fn density<R: Runner>(
     p: &Params,
     grid: &CellGrid,
@@ -106,37 +174,46 @@ pub(crate) fn density<R: Runner>(
             start: w.cell_start,
         },
     };
-    runner.run(&pass, |i, j, wij| {
-        dens[i as usize] += wij;
-        dens[j as usize] += wij;
-    });
+    runner.run(&pass, dens);
     let cfg = p.config();
-    for i in 0..n {
-        let d = dens[i];
-        if !d.is_finite() {
-            return Err(StepError::NonFinite {
-                step,
-                particle: st.id[i],
-                quantity: Quantity::Density,
-            });
-        }
-        if d <= 0.0 {
-            return Err(StepError::DensityNotPositive {
-                step,
-                particle: st.id[i],
-                value: d as f64,
-            });
-        }
+    let mut bad = false;
+    for k in 0..n {
+        let d = dens[k];
+        let i = w.order[k] as usize;
         let inv = 1.0 / d;
         let pr = cfg.eos.pressure(cfg.masses[st.kind[i] as usize] * d);
-        w.inv_d[i] = inv;
-        w.pterm[i] = pr * inv * inv;
-        if !w.pterm[i].is_finite() {
-            return Err(StepError::NonFinite {
-                step,
-                particle: st.id[i],
-                quantity: Quantity::Density,
-            });
+        w.inv_d[k] = inv;
+        w.pterm[k] = pr * inv * inv;
+        bad |= !(d.is_finite() && d > 0.0 && w.pterm[k].is_finite());
+    }
+    to_particle_order(dens, &mut w.order[..n]);
+    if bad {
+        // Report the first particle, in particle order, that fails.
+        for i in 0..n {
+            let d = dens[i];
+            if !d.is_finite() {
+                return Err(StepError::NonFinite {
+                    step,
+                    particle: st.id[i],
+                    quantity: Quantity::Density,
+                });
+            }
+            if d <= 0.0 {
+                return Err(StepError::DensityNotPositive {
+                    step,
+                    particle: st.id[i],
+                    value: d as f64,
+                });
+            }
+            let inv = 1.0 / d;
+            let pr = cfg.eos.pressure(cfg.masses[st.kind[i] as usize] * d);
+            if !(pr * inv * inv).is_finite() {
+                return Err(StepError::NonFinite {
+                    step,
+                    particle: st.id[i],
+                    quantity: Quantity::Density,
+                });
+            }
         }
     }
     Ok(())
@@ -180,10 +257,8 @@ pub(crate) fn forces<R: Runner>(
         d: dens,
         step,
     };
-    runner.run(&pass, |i, j, fij| {
-        force[i as usize] += fij;
-        force[j as usize] -= fij;
-    });
+    runner.run(&pass, &mut force[..n]);
+    to_particle_order(&mut force[..n], &mut w.order[..n]);
     if !st.bonds.is_empty() {
         bonds(p, st, w.force, step)?;
     }
@@ -201,7 +276,7 @@ pub(crate) fn forces<R: Runner>(
     Ok(())
 }
 
-/// Densities and cell order of one evaluation, read-only.
+/// `p/d^2` and `1/d` (slot order) and the binning of one evaluation, read-only.
 #[derive(Clone, Copy)]
 pub(crate) struct Dens<'s> {
     pub pterm: &'s [Real],
@@ -220,17 +295,48 @@ struct ForcePass<'s> {
 
 impl PairPass for ForcePass<'_> {
     type Value = Vec3;
+    type Acc = Vec3;
 
     fn cells(&self) -> usize {
         self.grid.cells()
     }
 
+    fn slots(&self) -> usize {
+        self.st.pos.len()
+    }
+
+    fn first_slot(&self, c: usize) -> usize {
+        first_slot(&self.d.bins, self.st.pos.len(), c)
+    }
+
     #[inline(always)]
-    fn visit<F: FnMut(u32, u32, Vec3)>(&self, cells: core::ops::Range<usize>, mut emit: F) {
+    fn visit<F: FnMut(usize, usize, Vec3)>(
+        &self,
+        cells: core::ops::Range<usize>,
+        touch: core::ops::Range<usize>,
+        mut emit: F,
+    ) {
         let s = &self;
-        pair_forces_in(s.p, s.grid, s.st, s.d, s.step, cells, |i, j, _, f| {
-            emit(i as u32, j as u32, *f)
-        });
+        pair_forces_in(
+            s.p,
+            s.grid,
+            s.st,
+            s.d,
+            s.step,
+            cells,
+            touch,
+            |a, b, _, _, _, f| emit(a, b, *f),
+        );
+    }
+
+    #[inline(always)]
+    fn add_first(acc: &mut Vec3, v: Vec3) {
+        *acc += v;
+    }
+
+    #[inline(always)]
+    fn add_second(acc: &mut Vec3, v: Vec3) {
+        *acc -= v;
     }
 }
 
@@ -242,47 +348,73 @@ pub(crate) fn pair_forces<S: FnMut(usize, usize, &Vec3, &Vec3)>(
     st: State<'_>,
     d: Dens<'_>,
     step: u64,
-    sink: S,
+    mut sink: S,
 ) {
-    pair_forces_in(p, grid, st, d, step, 0..grid.cells(), sink)
+    let all = 0..st.pos.len();
+    pair_forces_in(
+        p,
+        grid,
+        st,
+        d,
+        step,
+        0..grid.cells(),
+        all,
+        |_, _, i, j, r, f| sink(i, j, r, f),
+    )
 }
 
-/// [`pair_forces`] for the pairs whose first cell is in `cells`.
+/// [`pair_forces`] for the pairs whose first cell is in `cells` (and, of those,
+/// at least those with a slot in `touch`), as `sink(a, b, i, j, r_ij, f_ij)` with
+/// the slots `a`, `b` of `i`, `j`.
 #[inline(always)]
-fn pair_forces_in<S: FnMut(usize, usize, &Vec3, &Vec3)>(
+#[allow(clippy::too_many_arguments)]
+fn pair_forces_in<S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3)>(
     p: &Params,
     grid: &CellGrid,
     st: State<'_>,
     d: Dens<'_>,
     step: u64,
     c: core::ops::Range<usize>,
+    t: core::ops::Range<usize>,
     sink: S,
 ) {
     let noise = p.config().kt > 0.0;
     match (p.config().noise, noise) {
         (NoiseVariant::Paper | NoiseVariant::Full, false) => {
-            pairs::<MORRIS, false, S>(p, grid, st, d, step, c, sink)
+            pairs::<MORRIS, false, S>(p, grid, st, d, step, c, t, sink)
         }
         (NoiseVariant::Paper | NoiseVariant::Full, true) => {
-            pairs::<MORRIS, true, S>(p, grid, st, d, step, c, sink)
+            pairs::<MORRIS, true, S>(p, grid, st, d, step, c, t, sink)
         }
         (NoiseVariant::EspanolRevenga, false) => {
-            pairs::<ER, false, S>(p, grid, st, d, step, c, sink)
+            pairs::<ER, false, S>(p, grid, st, d, step, c, t, sink)
         }
-        (NoiseVariant::EspanolRevenga, true) => pairs::<ER, true, S>(p, grid, st, d, step, c, sink),
-        (NoiseVariant::Central, false) => pairs::<CENTRAL, false, S>(p, grid, st, d, step, c, sink),
-        (NoiseVariant::Central, true) => pairs::<CENTRAL, true, S>(p, grid, st, d, step, c, sink),
+        (NoiseVariant::EspanolRevenga, true) => {
+            pairs::<ER, true, S>(p, grid, st, d, step, c, t, sink)
+        }
+        (NoiseVariant::Central, false) => {
+            pairs::<CENTRAL, false, S>(p, grid, st, d, step, c, t, sink)
+        }
+        (NoiseVariant::Central, true) => {
+            pairs::<CENTRAL, true, S>(p, grid, st, d, step, c, t, sink)
+        }
     }
 }
 
 #[inline(always)]
-fn pairs<const FRICTION: u8, const NOISE: bool, S: FnMut(usize, usize, &Vec3, &Vec3)>(
+#[allow(clippy::too_many_arguments)]
+fn pairs<
+    const FRICTION: u8,
+    const NOISE: bool,
+    S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3),
+>(
     p: &Params,
     grid: &CellGrid,
     st: State<'_>,
     d: Dens<'_>,
     step: u64,
     cells: core::ops::Range<usize>,
+    touch: core::ops::Range<usize>,
     mut sink: S,
 ) {
     let cfg = p.config();
@@ -298,37 +430,45 @@ fn pairs<const FRICTION: u8, const NOISE: bool, S: FnMut(usize, usize, &Vec3, &V
     let key = StepKey::new(cfg.seed, TAG_PAIR, step);
     let normals = cfg.normals;
     let (pterm, inv_d) = (d.pterm, d.inv_d);
-    grid.for_each_pair_in(cells, st.pos, d.bins, k.support(), |i, j, rij, r2| {
-        let fk = k.f(math::sqrt(r2));
-        let r = math::sqrt(r2);
-        let e = if r > 0.0 { rij / r } else { Vec3::zeros() };
-        let vij = st.vel[i] - st.vel[j];
-        let mut fij = rij * ((pterm[i] + pterm[j]) * fk);
-        let gamma = match FRICTION {
-            MORRIS => {
-                let g = eta * (inv_d[i] * inv_d[i] + inv_d[j] * inv_d[j]) * fk;
-                fij -= vij * g;
-                g
+    let support = k.support();
+    grid.for_each_pair_in(
+        cells,
+        touch,
+        st.pos,
+        d.bins,
+        support,
+        |sa, sb, i, j, rij, r2| {
+            let fk = k.f(math::sqrt(r2));
+            let r = math::sqrt(r2);
+            let e = if r > 0.0 { rij / r } else { Vec3::zeros() };
+            let vij = st.vel[i] - st.vel[j];
+            let mut fij = rij * ((pterm[sa] + pterm[sb]) * fk);
+            let gamma = match FRICTION {
+                MORRIS => {
+                    let g = eta * (inv_d[sa] * inv_d[sa] + inv_d[sb] * inv_d[sb]) * fk;
+                    fij -= vij * g;
+                    g
+                }
+                ER => {
+                    let g = er_a * fk * inv_d[sa] * inv_d[sb];
+                    fij -= (vij + e * e.dot(&vij)) * g;
+                    g
+                }
+                _ => {
+                    let g = central_b * (inv_d[sa] * inv_d[sa] + inv_d[sb] * inv_d[sb]) * fk;
+                    fij -= e * (g * e.dot(&vij));
+                    g
+                }
+            };
+            if NOISE {
+                let (a, b) = (st.id[i], st.id[j]);
+                let (lo, hi, sgn) = if a < b { (a, b, 1.0) } else { (b, a, -1.0) };
+                let mut s = key.stream(lo, hi, normals);
+                fij += shape.sample(&mut s, &e) * (sgn * math::sqrt(two_kt_dt * gamma));
             }
-            ER => {
-                let g = er_a * fk * inv_d[i] * inv_d[j];
-                fij -= (vij + e * e.dot(&vij)) * g;
-                g
-            }
-            _ => {
-                let g = central_b * (inv_d[i] * inv_d[i] + inv_d[j] * inv_d[j]) * fk;
-                fij -= e * (g * e.dot(&vij));
-                g
-            }
-        };
-        if NOISE {
-            let (a, b) = (st.id[i], st.id[j]);
-            let (lo, hi, sgn) = if a < b { (a, b, 1.0) } else { (b, a, -1.0) };
-            let mut s = key.stream(lo, hi, normals);
-            fij += shape.sample(&mut s, &e) * (sgn * math::sqrt(two_kt_dt * gamma));
-        }
-        sink(i, j, &rij, &fij);
-    });
+            sink(sa, sb, i, j, &rij, &fij);
+        },
+    );
 }
 
 fn bonds(p: &Params, st: State<'_>, force: &mut [Vec3], step: u64) -> Result<(), StepError> {

@@ -3,6 +3,7 @@
 //! densities, state hash) with 1 to 5 threads as with the serial step.
 
 use sdpd::Sim;
+use sdpd::exec::{PairPass, Runner};
 use sdpd::preset::{self, PRESETS};
 use sdpd_cli::HeapStore;
 use sdpd_cli::parallel::Threads;
@@ -18,16 +19,46 @@ fn fingerprint(sim: &Sim<'_>) -> (u64, Vec<u64>) {
 }
 
 fn run(name: &str, steps: u64, threads: Option<usize>) -> (u64, Vec<u64>) {
+    match threads {
+        None => run_by(name, steps, &mut sdpd::exec::Serial),
+        Some(t) => run_by(name, steps, &mut Threads::new(t)),
+    }
+}
+
+fn run_by<R: Runner>(name: &str, steps: u64, runner: &mut R) -> (u64, Vec<u64>) {
     let scene = preset::find(name).expect("preset");
     let mut store = HeapStore::new(scene.sizes().expect("sizes"));
     let mut sim = scene.build(store.slices()).expect("build");
-    match threads {
-        None => sim.run(steps).expect("serial run"),
-        Some(t) => sim
-            .run_with(steps, &mut Threads::new(t))
-            .expect("threaded run"),
-    }
+    sim.run_with(steps, runner).expect("run");
     fingerprint(&sim)
+}
+
+/// A runner that adds every pair's shares exactly once but visits the cells in
+/// reverse order: the same sums, formed in another order.
+struct Reversed;
+
+impl Runner for Reversed {
+    fn run<P: PairPass>(&mut self, pass: &P, acc: &mut [P::Acc]) {
+        let all = 0..acc.len();
+        for c in (0..pass.cells()).rev() {
+            pass.visit(c..c + 1, all.clone(), |a, b, v| {
+                P::add_first(&mut acc[a], v);
+                P::add_second(&mut acc[b], v);
+            });
+        }
+    }
+}
+
+#[test]
+fn the_order_of_the_additions_shows_in_the_bits() {
+    // What the tests above guard against: a runner that forms the same sums in
+    // another order gives another trajectory (so bit equality is a real check).
+    let serial = run("golden", 5, None);
+    let reversed = run_by("golden", 5, &mut Reversed);
+    assert_ne!(
+        reversed.1, serial.1,
+        "reversed order left every bit unchanged"
+    );
 }
 
 #[test]
@@ -56,7 +87,8 @@ fn every_small_preset_is_bit_identical_for_any_thread_count() {
 
 #[test]
 fn a_large_3d_solvent_is_bit_identical_with_two_and_four_threads() {
-    // 31,755 particles: many chunks per pass, so the in-flight window is exercised.
+    // 31,755 particles: 15,877 or 7,938 per thread, so the ranges meet inside the
+    // box and across its periodic faces.
     let serial = run("rpf-solvent", 2, None);
     for t in [2, 4] {
         assert_eq!(run("rpf-solvent", 2, Some(t)), serial, "{t} threads");

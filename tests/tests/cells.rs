@@ -156,7 +156,7 @@ fn pairs_at_the_cutoff_are_decided_by_the_exact_test() {
                 );
                 let t = k as Real * 0.618;
                 let u = Vec3::new(t.cos() * 0.6, t.sin() * 0.6, 0.8).normalize();
-                let r = if k % 2 == 0 {
+                let r = if k.is_multiple_of(2) {
                     rc * (1.0 - gap)
                 } else {
                     rc * (1.0 + gap)
