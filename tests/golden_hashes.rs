@@ -13,9 +13,9 @@ pub const GOLDEN_STEPS: u64 = 10;
 
 /// Expected `sim.state_hash()` after [`GOLDEN_STEPS`] steps, by backend name.
 pub const GOLDEN_HASHES: [(&str, u64); 3] = [
-    ("f64", 0x0ae474b933d8d499),
-    ("f32", 0x52cdbf47f3cd4933),
-    ("micromath", 0x01430bbe3bc80554),
+    ("f64", 0x0cf6ce6d80f82e06),
+    ("f32", 0x4e239367bbdd7128),
+    ("micromath", 0x1819009f034b04ac),
 ];
 
 /// The backend the linked `sdpd` was built with: `f64` (libm), `f32` (libm) or

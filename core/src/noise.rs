@@ -14,11 +14,14 @@
 //! | `espanol-revenga` | `-gamma_ER (v + e(e.v))` | `(1, 2)` with `gamma_ER` | yes |
 //! | `central` | `-b e(e.v)` | `(0, 1)` with `b` | yes, conserves angular momentum |
 //!
-//! The stream for a pair is an `XorShiftRng` seeded by a splitmix64 hash of
-//! `(seed, step, min(id_i, id_j), max(id_i, id_j))`, so the numbers do not depend on
-//! the order pairs are visited in, nor on thread count or cell order. At `kT = 0`
-//! no number is drawn.
+//! The stream for a pair is keyed by a splitmix64 hash of
+//! `(seed, step, min(id_i, id_j), max(id_i, id_j))`: its first four 32-bit words are
+//! the two 64-bit hash values themselves (enough for a pair's three ziggurat normals
+//! 96% of the time), the rest come from an `XorShiftRng` seeded from them
+//! ([`StepKey::stream`]). So the numbers do not depend on the order pairs are
+//! visited in, nor on thread count or cell order. At `kT = 0` no number is drawn.
 
+use crate::ziggurat::Bits32;
 use crate::{Real, Vec3, math};
 use rand_core::{Rng, SeedableRng};
 use rand_xorshift::XorShiftRng;
@@ -139,19 +142,61 @@ impl StepKey {
         StepKey(splitmix64(seed ^ splitmix64(tag ^ splitmix64(step))))
     }
 
-    /// The stream of `(a, b)` under this key: an `XorShiftRng` seeded with
-    /// `s0 = splitmix64(key ^ (a << 32 | b))` and `s1 = splitmix64(s0)`.
+    /// The stream of `(a, b)` under this key: the 32-bit halves of
+    /// `s0 = splitmix64(key ^ (a << 32 | b))` and `s1 = splitmix64(s0)`, low half
+    /// first, then (rarely needed: a pair's three ziggurat normals take more than
+    /// four words about 4% of the time) an `XorShiftRng` seeded with
+    /// `splitmix64(s1)` and `splitmix64(splitmix64(s1))`.
     #[inline(always)]
     pub fn stream(&self, a: u32, b: u32, method: NormalMethod) -> Stream {
         let s0 = splitmix64(self.0 ^ (((a as u64) << 32) | b as u64));
         let s1 = splitmix64(s0);
-        let mut bytes = [0u8; 16];
-        bytes[..8].copy_from_slice(&s0.to_le_bytes());
-        bytes[8..].copy_from_slice(&s1.to_le_bytes());
         Stream {
-            rng: XorShiftRng::from_seed(bytes),
+            bits: Bits {
+                head: [s0 as u32, (s0 >> 32) as u32, s1 as u32, (s1 >> 32) as u32],
+                used: 0,
+                tail: None,
+            },
             method,
             spare: None,
+        }
+    }
+}
+
+/// The random words of one stream: four from the key's hash, then a generator.
+#[derive(Clone, Debug)]
+struct Bits {
+    head: [u32; 4],
+    used: usize,
+    tail: Option<XorShiftRng>,
+}
+
+impl Bits {
+    /// Past the four head words: the generator, seeded from the last of them.
+    #[cold]
+    fn tail_u32(&mut self) -> u32 {
+        let h = self.head;
+        let tail = self.tail.get_or_insert_with(|| {
+            let t0 = splitmix64((h[3] as u64) << 32 | h[2] as u64);
+            let t1 = splitmix64(t0);
+            let mut bytes = [0u8; 16];
+            bytes[..8].copy_from_slice(&t0.to_le_bytes());
+            bytes[8..].copy_from_slice(&t1.to_le_bytes());
+            XorShiftRng::from_seed(bytes)
+        });
+        tail.next_u32()
+    }
+}
+
+impl crate::ziggurat::Bits32 for Bits {
+    #[inline(always)]
+    fn next_u32(&mut self) -> u32 {
+        if self.used < 4 {
+            let x = self.head[self.used];
+            self.used += 1;
+            x
+        } else {
+            self.tail_u32()
         }
     }
 }
@@ -159,7 +204,7 @@ impl StepKey {
 /// A counter-based random stream keyed by `(seed, tag, step, a, b)`.
 #[derive(Clone, Debug)]
 pub struct Stream {
-    rng: XorShiftRng,
+    bits: Bits,
     method: NormalMethod,
     spare: Option<Real>,
 }
@@ -183,13 +228,13 @@ impl Stream {
     pub fn uniform(&mut self) -> Real {
         #[cfg(not(feature = "f32"))]
         {
-            let hi = (self.rng.next_u32() >> 5) as u64; // 27 bits
-            let lo = (self.rng.next_u32() >> 6) as u64; // 26 bits
+            let hi = (self.bits.next_u32() >> 5) as u64; // 27 bits
+            let lo = (self.bits.next_u32() >> 6) as u64; // 26 bits
             ((hi << 26 | lo) as Real + 0.5) * (1.0 / 9_007_199_254_740_992.0)
         }
         #[cfg(feature = "f32")]
         {
-            ((self.rng.next_u32() >> 8) as Real + 0.5) * (1.0 / 16_777_216.0)
+            ((self.bits.next_u32() >> 8) as Real + 0.5) * (1.0 / 16_777_216.0)
         }
     }
 
@@ -198,7 +243,7 @@ impl Stream {
     pub fn normal(&mut self) -> Real {
         match self.method {
             NormalMethod::Uniform => (2.0 * self.uniform() - 1.0) * SQRT3,
-            NormalMethod::Ziggurat => crate::ziggurat::normal(&mut self.rng),
+            NormalMethod::Ziggurat => crate::ziggurat::normal(&mut self.bits),
             NormalMethod::BoxMuller => {
                 if let Some(z) = self.spare.take() {
                     return z;
@@ -252,10 +297,26 @@ impl Shape {
     /// lower id is this times `sqrt(2 kT gamma dt)` with the variant's `gamma`.
     #[inline(always)]
     pub fn sample(&self, s: &mut Stream, e: &Vec3) -> Vec3 {
+        self.sample_along(s, e, 1.0, 1.0)
+    }
+
+    /// [`Shape::sample`] for `e = r / |r|` given as the separation `r`, its length
+    /// and `1/|r|^2` (what the pair loop has at hand): the projections on `e` are
+    /// formed as `r (g.r) / |r|^2`, without dividing `r` by its length. For `r = 0`
+    /// (`len = inv_len2 = 0`) there is no direction: `central` gives zero, the others
+    /// their isotropic part.
+    #[inline(always)]
+    pub fn sample_along(&self, s: &mut Stream, r: &Vec3, len: Real, inv_len2: Real) -> Vec3 {
         if self.central {
-            e * s.normal()
+            let n = s.normal();
+            if len > 0.0 {
+                r * (n / len)
+            } else {
+                Vec3::zeros()
+            }
         } else {
-            shaped(&s.normal_vec(self.dim), e, self.sa, self.sab)
+            let g = s.normal_vec(self.dim);
+            g * self.sa + r * ((self.sab - self.sa) * g.dot(r) * inv_len2)
         }
     }
 }

@@ -438,9 +438,11 @@ fn pairs<
         d.bins,
         support,
         |sa, sb, i, j, rij, r2| {
-            let fk = k.f(math::sqrt(r2));
             let r = math::sqrt(r2);
-            let e = if r > 0.0 { rij / r } else { Vec3::zeros() };
+            let fk = k.f(r);
+            // 1/r^2 for the projections on e = r_ij/r: e (e.v) = r_ij (r_ij.v)/r^2
+            // (no projection for coincident particles).
+            let inv_r2 = if r2 > 0.0 { 1.0 / r2 } else { 0.0 };
             let vij = st.vel[i] - st.vel[j];
             let mut fij = rij * ((pterm[sa] + pterm[sb]) * fk);
             let gamma = match FRICTION {
@@ -451,12 +453,12 @@ fn pairs<
                 }
                 ER => {
                     let g = er_a * fk * inv_d[sa] * inv_d[sb];
-                    fij -= (vij + e * e.dot(&vij)) * g;
+                    fij -= (vij + rij * (rij.dot(&vij) * inv_r2)) * g;
                     g
                 }
                 _ => {
                     let g = central_b * (inv_d[sa] * inv_d[sa] + inv_d[sb] * inv_d[sb]) * fk;
-                    fij -= e * (g * e.dot(&vij));
+                    fij -= rij * (g * rij.dot(&vij) * inv_r2);
                     g
                 }
             };
@@ -464,7 +466,8 @@ fn pairs<
                 let (a, b) = (st.id[i], st.id[j]);
                 let (lo, hi, sgn) = if a < b { (a, b, 1.0) } else { (b, a, -1.0) };
                 let mut s = key.stream(lo, hi, normals);
-                fij += shape.sample(&mut s, &e) * (sgn * math::sqrt(two_kt_dt * gamma));
+                let x = shape.sample_along(&mut s, &rij, r, inv_r2);
+                fij += x * (sgn * math::sqrt(two_kt_dt * gamma));
             }
             sink(sa, sb, i, j, &rij, &fij);
         },

@@ -7,7 +7,6 @@
 //! maths shim.
 
 use crate::{Real, math};
-use rand_core::Rng;
 
 const LAYERS: usize = 128;
 const M1: f64 = 2_147_483_648.0;
@@ -108,15 +107,21 @@ const fn tables() -> Tables {
 
 pub(crate) static TABLES: Tables = tables();
 
+/// A source of 32 random bits at a time.
+pub(crate) trait Bits32 {
+    /// The next 32 bits.
+    fn next_u32(&mut self) -> u32;
+}
+
 /// A uniform deviate in `(0, 1)` from 24 random bits (the slow paths only).
 #[inline]
-fn uni<G: Rng>(g: &mut G) -> Real {
+fn uni<G: Bits32>(g: &mut G) -> Real {
     ((g.next_u32() >> 8) as Real + 0.5) * (1.0 / 16_777_216.0)
 }
 
 /// A standard normal deviate drawn from `g`.
 #[inline(always)]
-pub(crate) fn normal<G: Rng>(g: &mut G) -> Real {
+pub(crate) fn normal<G: Bits32>(g: &mut G) -> Real {
     let t = &TABLES;
     let mut hz = g.next_u32() as i32;
     let mut iz = (hz & 127) as usize;

@@ -90,10 +90,12 @@ fn single_chain_measurements_agree_with_the_trace() {
     for w in s.windows(2) {
         assert!(f(&w[1]) < f(&w[0]) + 0.2);
     }
-    // S(k) = (1/N) sum_ij sinc(k r_ij) lies below N, and near 1 at k = 2 pi / dx
-    // where the bonds (length ~ dx) decorrelate.
+    // S(k) = (1/N) sum_ij sinc(k r_ij) lies below N, and falls toward the
+    // one-bead value 1 at k = 2 pi / dx. It stays above 1 there: bonds of about
+    // 0.35 dx keep near neighbours in phase (a freely jointed chain of 8 such
+    // bonds, sinc(k b) = 0.4, gives S = 1 + (2/N) sum_m (N - m) 0.4^m = 2.0).
     assert!(f(&s[0]) < 8.0 && f(&s[0]) > f(&s[7]));
-    assert!((f(&s[7]) - 1.0).abs() < 0.5, "{}", s[7]);
+    assert!(f(&s[7]) > 0.8 && f(&s[7]) < 2.5, "{}", s[7]);
     // The group of one trace is that trace.
     assert_eq!(r["groups"][0]["traces"], 1);
     assert_eq!(r["groups"][0]["rg2"]["value"], c["rg2"]["value"]);

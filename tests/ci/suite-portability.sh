@@ -120,6 +120,13 @@ for b in "${backends[@]}"; do
   cargo test --release --locked -q "${pkgs[@]}" --test golden $sdf -- --nocapture \
     >"$log" 2>&1 || ok=0
   record x86_64 "$b" "$log"
+  # Minting follows a deliberate change: the committed constant is expected to
+  # differ then, but every other golden test must still pass.
+  if [ "$ok" = 0 ] && [ "$mint" = 1 ] \
+    && [ "$(grep -c -- '--- FAILED' "$log")" = 1 ] \
+    && grep -q 'golden_hash_matches_the_committed_constant --- FAILED' "$log"; then
+    ok=1
+  fi
   if [ "$ok" = 0 ]; then
     # Also the order and seed tests: a failure of any golden test is a mismatch.
     echo "   cargo test failed:"; grep -E "panicked|^test |FAILED|error" "$log" | sed 's/^/   | /' | head -n 20

@@ -32,7 +32,11 @@ fn momentum_conserved_with_noise_2d_10k_steps() {
     for noise in NoiseVariant::ALL {
         let mut cfg = reduced_2d([12.0, 12.0]);
         cfg.noise = noise;
-        cfg.masses = [1.0, 2.0, 1.0, 1.0];
+        // Unequal masses, but not so unequal that the beads' mass density (and
+        // with gamma = 7 their pressure, 1.2^7 = 3.6 times the solvent's) blows
+        // the chains apart in the first steps: a mass of 2 gives 2^7 = 128 times,
+        // and whether a bond then survives is down to the random numbers.
+        cfg.masses = [1.0, 1.2, 1.0, 1.0];
         let lattice = with_chains(solvent([12, 12, 1], 0.1), 3, 6);
         let mut sim = lattice_sim(cfg, &lattice);
         let p0 = momentum(&sim);
