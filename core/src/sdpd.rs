@@ -32,11 +32,31 @@ pub(crate) struct Work<'s> {
     pub dens: &'s mut [Real],
     pub inv_d: &'s mut [Real],
     pub pterm: &'s mut [Real],
+    pub bin: Binning<'s>,
+}
+
+/// The arrays of one binning ([`CellGrid::bin`]), to fill.
+pub(crate) struct Binning<'s> {
     pub near_x: &'s mut [f32],
     pub near_y: &'s mut [f32],
     pub near_z: &'s mut [f32],
     pub order: &'s mut [u32],
     pub cell_start: &'s mut [u32],
+}
+
+impl Binning<'_> {
+    /// The binning of the last [`CellGrid::bin`] over `n` particles.
+    fn bins(&self, n: usize) -> Bins<'_> {
+        Bins {
+            near: Near {
+                x: &self.near_x[..n],
+                y: &self.near_y[..n],
+                z: &self.near_z[..n],
+            },
+            order: &self.order[..n],
+            start: self.cell_start,
+        }
+    }
 }
 
 /// Read-only particle state of one force evaluation.
@@ -153,40 +173,32 @@ pub(crate) fn density<R: Runner>(
 ) -> Result<(), StepError> {
     let n = st.pos.len();
     let near = NearMut {
-        x: w.near_x,
-        y: w.near_y,
-        z: w.near_z,
+        x: w.bin.near_x,
+        y: w.bin.near_y,
+        z: w.bin.near_z,
     };
-    grid.bin(st.pos, near, w.order, w.cell_start);
+    grid.bin(st.pos, near, w.bin.order, w.bin.cell_start);
     let dens = &mut w.dens[..n];
     dens.fill(p.kernel().w(0.0));
     let pass = DensityPass {
         p,
         grid,
         pos: st.pos,
-        bins: Bins {
-            near: Near {
-                x: &w.near_x[..n],
-                y: &w.near_y[..n],
-                z: &w.near_z[..n],
-            },
-            order: &w.order[..n],
-            start: w.cell_start,
-        },
+        bins: w.bin.bins(n),
     };
     runner.run(&pass, dens);
     let cfg = p.config();
     let mut bad = false;
     for k in 0..n {
         let d = dens[k];
-        let i = w.order[k] as usize;
+        let i = w.bin.order[k] as usize;
         let inv = 1.0 / d;
         let pr = cfg.eos.pressure(cfg.masses[st.kind[i] as usize] * d);
         w.inv_d[k] = inv;
         w.pterm[k] = pr * inv * inv;
         bad |= !(d.is_finite() && d > 0.0 && w.pterm[k].is_finite());
     }
-    to_particle_order(dens, &mut w.order[..n]);
+    to_particle_order(dens, &mut w.bin.order[..n]);
     if bad {
         // Report the first particle, in particle order, that fails.
         for i in 0..n {
@@ -240,15 +252,7 @@ pub(crate) fn forces<R: Runner>(
     let dens = Dens {
         pterm: w.pterm,
         inv_d: w.inv_d,
-        bins: Bins {
-            near: Near {
-                x: &w.near_x[..n],
-                y: &w.near_y[..n],
-                z: &w.near_z[..n],
-            },
-            order: &w.order[..n],
-            start: w.cell_start,
-        },
+        bins: w.bin.bins(n),
     };
     let pass = ForcePass {
         p,
@@ -258,7 +262,7 @@ pub(crate) fn forces<R: Runner>(
         step,
     };
     runner.run(&pass, &mut force[..n]);
-    to_particle_order(&mut force[..n], &mut w.order[..n]);
+    to_particle_order(&mut force[..n], &mut w.bin.order[..n]);
     if !st.bonds.is_empty() {
         bonds(p, st, w.force, step)?;
     }

@@ -9,7 +9,7 @@
 //! bytes in f64, 105 in f32.
 
 use crate::fene::Bond;
-use crate::sdpd::{State, Work};
+use crate::sdpd::{Binning, State, Work};
 use crate::{Real, Vec3};
 
 /// A chain: `len` beads with consecutive ids starting at `first`, bonded in order.
@@ -114,11 +114,13 @@ impl Slices<'_> {
             dens: self.dens,
             inv_d: self.inv_d,
             pterm: self.pterm,
-            near_x: self.near_x,
-            near_y: self.near_y,
-            near_z: self.near_z,
-            order: self.order,
-            cell_start: self.cell_start,
+            bin: Binning {
+                near_x: self.near_x,
+                near_y: self.near_y,
+                near_z: self.near_z,
+                order: self.order,
+                cell_start: self.cell_start,
+            },
         };
         (st, w)
     }

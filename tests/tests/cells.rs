@@ -23,6 +23,15 @@ fn near_mut(near: &mut [Vec<f32>; 3]) -> NearMut<'_> {
     NearMut { x, y, z }
 }
 
+fn bins<'a>(near: &'a [Vec<f32>; 3], order: &'a [u32], start: &'a [u32]) -> Bins<'a> {
+    let [x, y, z] = near;
+    Bins {
+        near: Near { x, y, z },
+        order,
+        start,
+    }
+}
+
 fn check(dim: u8, len: [Real; 3], rc: Real, pos: &[Vec3]) {
     let grid = CellGrid::new(dim, len, rc);
     let n = pos.len();
@@ -43,15 +52,7 @@ fn check(dim: u8, len: [Real; 3], rc: Real, pos: &[Vec3]) {
         let got = [near[0][k], near[1][k], near[2][k]];
         assert_eq!(got, [p.x as f32, p.y as f32, p.z as f32]);
     }
-    let bins = Bins {
-        near: Near {
-            x: &near[0],
-            y: &near[1],
-            z: &near[2],
-        },
-        order: &order,
-        start: &start,
-    };
+    let bins = bins(&near, &order, &start);
     grid.for_each_pair(pos, bins, rc, |i, j, r, r2| {
         assert!((r.norm_squared() - r2).abs() <= 1e-12 * r2.max(1.0));
         let (a, b, r) = if i < j { (i, j, r) } else { (j, i, -r) };
@@ -173,15 +174,7 @@ fn pairs_at_the_cutoff_are_decided_by_the_exact_test() {
     let mut order = vec![0u32; n];
     let mut start = vec![0u32; grid.cells()];
     grid.bin(&pos, near_mut(&mut near), &mut order, &mut start);
-    let bins = Bins {
-        near: Near {
-            x: &near[0],
-            y: &near[1],
-            z: &near[2],
-        },
-        order: &order,
-        start: &start,
-    };
+    let bins = bins(&near, &order, &start);
     let mut found = Vec::new();
     grid.for_each_pair(&pos, bins, rc, |i, j, r, r2| {
         assert_eq!(r2, r.norm_squared());
