@@ -80,13 +80,14 @@ impl Runner for Serial {
 /// different threads.
 #[inline(always)]
 pub fn run_slots<P: PairPass>(pass: &P, slots: Range<usize>, acc: &mut [P::Acc]) {
-    let (s0, s1) = (slots.start, slots.end);
+    let s0 = slots.start;
     pass.visit(0..pass.cells(), slots, |a, b, v| {
-        if a >= s0 && a < s1 {
-            P::add_first(&mut acc[a - s0], v);
+        // One unsigned compare per side: below s0 wraps to a huge index.
+        if let Some(x) = acc.get_mut(a.wrapping_sub(s0)) {
+            P::add_first(x, v);
         }
-        if b >= s0 && b < s1 {
-            P::add_second(&mut acc[b - s0], v);
+        if let Some(x) = acc.get_mut(b.wrapping_sub(s0)) {
+            P::add_second(x, v);
         }
     });
 }

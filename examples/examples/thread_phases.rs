@@ -1,0 +1,76 @@
+//! Where the threaded step's time goes, on the 44^3 benchmark fluid (f64, noise on):
+//! the two pair passes timed under the serial runner, under `exec::run_slots` over one
+//! range and over two ranges run one after the other (the extra is the work the two
+//! threads share at their boundaries), and under `Threads::new(2)`, with the whole step.
+//!
+//! ```text
+//! cargo run --release -p sdpd-examples --example thread_phases
+//! ```
+
+use sdpd::exec::{PairPass, Runner};
+use sdpd::scene::Lattice;
+use sdpd::{Config, Params};
+use sdpd_cli::HeapStore;
+use std::time::Instant;
+/// A runner that adds the time spent in its passes.
+struct Timed<R>(R, f64);
+impl<R: Runner> Runner for Timed<R> {
+    fn run<P: PairPass>(&mut self, pass: &P, acc: &mut [P::Acc]) {
+        let t = Instant::now();
+        self.0.run(pass, acc);
+        self.1 += t.elapsed().as_secs_f64();
+    }
+}
+/// `run_slots` over `.0` cell-aligned ranges of equal particle count, one after another.
+struct Halves(usize);
+impl Runner for Halves {
+    fn run<P: PairPass>(&mut self, pass: &P, acc: &mut [P::Acc]) {
+        let n = acc.len();
+        let t = self.0;
+        let mut cuts: Vec<usize> = (0..=t).map(|k| k * n / t).collect();
+        for c in cuts.iter_mut().take(t).skip(1) {
+            let mut cell = 0;
+            while pass.first_slot(cell) < *c {
+                cell += 1;
+            }
+            *c = pass.first_slot(cell);
+        }
+        let mut rest = acc;
+        for k in 0..t {
+            let (part, tail) = rest.split_at_mut(cuts[k + 1] - cuts[k]);
+            sdpd::exec::run_slots(pass, cuts[k]..cuts[k + 1], part);
+            rest = tail;
+        }
+    }
+}
+fn main() {
+    let n = 44;
+    let cfg = Config::reduced(n);
+    let lattice = Lattice::solvent([n, n, n], 1.0, 0.05);
+    let params = Params::new(&cfg).expect("parameters");
+    let sizes = lattice.sizes(params.cells());
+    let mut store = HeapStore::new(sizes);
+    let mut sim = lattice
+        .build(params, store.slices(), cfg.kt)
+        .expect("scene");
+    sim.run(2).unwrap();
+    let steps = 15;
+    for rep in 0..2 {
+        let mut r = Timed(sdpd::exec::Serial, 0.0);
+        sim.run_with(steps, &mut r).unwrap();
+        print!("rep {rep}: serial {:.1}", r.1 * 1e3 / steps as f64);
+        for h in [1, 2] {
+            let mut r = Timed(Halves(h), 0.0);
+            sim.run_with(steps, &mut r).unwrap();
+            print!("  {h} range(s) {:.1}", r.1 * 1e3 / steps as f64);
+        }
+        let mut r = Timed(sdpd_cli::parallel::Threads::new(2), 0.0);
+        let t = Instant::now();
+        sim.run_with(steps, &mut r).unwrap();
+        println!(
+            "  2 threads: passes {:.1}, step {:.1} ms",
+            r.1 * 1e3 / steps as f64,
+            t.elapsed().as_secs_f64() * 1e3 / steps as f64
+        );
+    }
+}
