@@ -135,7 +135,8 @@ fn first_slot(bins: &Bins<'_>, n: usize, c: usize) -> usize {
 /// Move `vals` from slot order to particle order in place: `vals[order[k]]`
 /// becomes the old `vals[k]`. The top bit of each `order` entry marks a visited
 /// slot while the cycles are followed, and is cleared again (particle indices are
-/// below 2^31: [`crate::Params::new`] and the builders bound the count).
+/// below 2^31: [`crate::Builder::add_particle`] stops at
+/// [`crate::storage::MAX_PARTICLES`]).
 fn to_particle_order<T: Copy>(vals: &mut [T], order: &mut [u32]) {
     const SEEN: u32 = 1 << 31;
     let n = vals.len();

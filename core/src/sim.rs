@@ -101,8 +101,9 @@ impl<'a> Builder<'a> {
     }
 
     /// Add a particle; when full, it is handed back.
+    /// At most [`crate::storage::MAX_PARTICLES`] fit, whatever the storage.
     pub fn add_particle(&mut self, p: Particle) -> Result<(), CapacityError<Particle>> {
-        if self.n == self.s.id.len() {
+        if self.n == self.s.id.len() || self.n == crate::storage::MAX_PARTICLES {
             return Err(CapacityError {
                 item: p,
                 capacity: self.n,

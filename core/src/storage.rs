@@ -44,6 +44,10 @@ impl Sizes {
     }
 }
 
+/// The most particles a simulation holds, `2^31 - 1`: the passes mark slots in the
+/// top bit of a `u32` cell-order entry while they reorder their results.
+pub const MAX_PARTICLES: usize = (1 << 31) - 1;
+
 /// Storage bytes per particle.
 pub const BYTES_PER_PARTICLE: usize = 4
     + 1
