@@ -90,7 +90,7 @@ impl PairPass for DensityPass<'_> {
     }
 
     fn first_slot(&self, c: usize) -> usize {
-        first_slot(&self.bins, self.pos.len(), c)
+        first_slot(self.grid, &self.bins, self.pos.len(), c)
     }
 
     #[inline(always)]
@@ -123,9 +123,10 @@ impl PairPass for DensityPass<'_> {
     }
 }
 
-/// The first slot of cell `c` (`n` past the last cell).
-fn first_slot(bins: &Bins<'_>, n: usize, c: usize) -> usize {
-    if c < bins.start.len() {
+/// The first slot of cell `c` (`n` from the last cell on: the storage may hold
+/// more cell slots than the grid has cells).
+fn first_slot(grid: &CellGrid, bins: &Bins<'_>, n: usize, c: usize) -> usize {
+    if c < grid.cells() {
         bins.start[c] as usize
     } else {
         n
@@ -311,7 +312,7 @@ impl PairPass for ForcePass<'_> {
     }
 
     fn first_slot(&self, c: usize) -> usize {
-        first_slot(&self.d.bins, self.st.pos.len(), c)
+        first_slot(self.grid, &self.d.bins, self.st.pos.len(), c)
     }
 
     #[inline(always)]

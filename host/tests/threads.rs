@@ -120,3 +120,66 @@ fn the_cli_prints_the_same_hash_for_any_thread_count() {
     assert_eq!(hash("2"), one);
     assert_eq!(hash("0"), one);
 }
+
+/// A runner that checks the pass's slot bookkeeping, then runs it serially.
+struct Checked;
+
+impl Runner for Checked {
+    fn run<P: PairPass>(&mut self, pass: &P, acc: &mut [P::Acc]) {
+        let cells = pass.cells();
+        assert_eq!(pass.slots(), acc.len());
+        assert_eq!(pass.first_slot(0), 0);
+        assert_eq!(
+            pass.first_slot(cells),
+            acc.len(),
+            "first_slot past the last cell"
+        );
+        for c in 0..cells {
+            assert!(pass.first_slot(c) <= pass.first_slot(c + 1), "cell {c}");
+        }
+        sdpd::exec::Serial.run(pass, acc);
+    }
+}
+
+#[test]
+fn a_crowded_last_cell_in_storage_with_spare_cell_slots() {
+    // 600 particles packed into one corner cell of the box, in storage with spare cell slots
+    // holding stale values: the thread cuts fall past the last cell, where the
+    // pass must report the slot count (not a stale slot), and serial and threaded
+    // steps agree bit for bit (or fail alike).
+    use sdpd::{Builder, Config, Params, Particle, Real, Vec3};
+    let run = |runner: &mut dyn FnMut(&mut Sim<'_>) -> Result<(), sdpd::StepError>| {
+        let cfg = Config::reduced(9);
+        let params = Params::new(&cfg).expect("parameters");
+        let sizes = sdpd::Sizes {
+            particles: 600,
+            cells: params.cells() + 5,
+            bonds: 0,
+            chains: 0,
+        };
+        let mut store = HeapStore::new(sizes);
+        let slices = store.slices();
+        slices.cell_start.fill(1_000_000);
+        let mut b = Builder::new(params, slices).expect("builder");
+        for k in 0..600u32 {
+            let (x, y, z) = ((k % 10) as Real, ((k / 10) % 10) as Real, (k / 100) as Real);
+            let pos = Vec3::new(8.0 + 0.09 * x, 8.0 + 0.09 * y, 8.0 + 0.15 * z);
+            let vel = Vec3::zeros();
+            b.add_particle(Particle {
+                id: k,
+                kind: 0,
+                pos,
+                vel,
+            })
+            .expect("fits");
+        }
+        let mut sim = b.build().expect("build");
+        let r = runner(&mut sim);
+        (format!("{r:?}"), fingerprint(&sim))
+    };
+    let serial = run(&mut |sim| sim.step_with(&mut Checked));
+    for t in [2, 3] {
+        let threaded = run(&mut |sim| sim.step_with(&mut Threads::new(t)));
+        assert_eq!(threaded, serial, "{t} threads");
+    }
+}
