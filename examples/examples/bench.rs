@@ -12,8 +12,7 @@
 use sdpd::noise::NoiseVariant;
 use sdpd::scene::Lattice;
 use sdpd::storage::BYTES_PER_PARTICLE;
-use sdpd::{BodyForce, Config, Params};
-use sdpd_cli::HeapStore;
+use sdpd::{BodyForce, Config};
 use sdpd_cli::parallel::Threads;
 use std::time::Instant;
 
@@ -144,26 +143,22 @@ fn main() {
             beads: 20,
             ..Lattice::solvent([n, n, n], 1.0, 0.05)
         };
-        let params = Params::new(&cfg).expect("parameters");
-        let sizes = lattice.sizes(params.cells());
-        let mut store = HeapStore::new(sizes);
-        let mut sim = lattice
-            .build(params, store.slices(), cfg.kt)
-            .expect("scene");
-        let mut runner = Threads::new(threads);
-        sim.run_with(2, &mut runner).expect("warm-up");
-        let t = Instant::now();
-        sim.run_with(steps, &mut runner).expect("run");
-        let s = t.elapsed().as_secs_f64();
-        let rate = sim.len() as f64 * steps as f64 / s;
-        println!(
-            "{:<32} {:>10} {:>10.3} {:>16.0} {:>8}",
-            r.name,
-            sim.len(),
-            s,
-            rate,
-            sizes.bytes() / sizes.particles
-        );
+        sdpd_examples::with_lattice(&cfg, &lattice, |sim, sizes| {
+            let mut runner = Threads::new(threads);
+            sim.run_with(2, &mut runner).expect("warm-up");
+            let t = Instant::now();
+            sim.run_with(steps, &mut runner).expect("run");
+            let s = t.elapsed().as_secs_f64();
+            let rate = sim.len() as f64 * steps as f64 / s;
+            println!(
+                "{:<32} {:>10} {:>10.3} {:>16.0} {:>8}",
+                r.name,
+                sim.len(),
+                s,
+                rate,
+                sizes.bytes() / sizes.particles
+            );
+        });
     }
     println!("storage: {BYTES_PER_PARTICLE} bytes per particle plus cells, bonds and chains");
 }

@@ -7,8 +7,7 @@
 //! ```
 
 use sdpd::scene::Lattice;
-use sdpd::{Config, Params, Real};
-use sdpd_cli::HeapStore;
+use sdpd::{Config, Real};
 use std::time::Instant;
 
 fn main() {
@@ -53,28 +52,24 @@ fn main() {
         }
         let cfg = Config::reduced(n);
         let lattice = Lattice::solvent([n, n, n], 1.0, 0.05);
-        let params = Params::new(&cfg).expect("parameters");
-        let sizes = lattice.sizes(params.cells());
-        let mut store = HeapStore::new(sizes);
-        let mut sim = lattice
-            .build(params, store.slices(), cfg.kt)
-            .expect("scene");
-        sim.run(1).expect("warm-up");
-        // About 0.6 million particle-steps per timing, at least 2 steps.
-        let steps = (600_000 / count).max(2);
-        let mut best = f64::INFINITY;
-        for _ in 0..2 {
-            let t = Instant::now();
-            sim.run(steps).expect("run");
-            let s = t.elapsed().as_secs_f64();
-            if s < best {
-                best = s;
+        sdpd_examples::with_lattice(&cfg, &lattice, |sim, sizes| {
+            sim.run(1).expect("warm-up");
+            // About 0.6 million particle-steps per timing, at least 2 steps.
+            let steps = (600_000 / count).max(2);
+            let mut best = f64::INFINITY;
+            for _ in 0..2 {
+                let t = Instant::now();
+                sim.run(steps).expect("run");
+                let s = t.elapsed().as_secs_f64();
+                if s < best {
+                    best = s;
+                }
             }
-        }
-        let psps = count as f64 * steps as f64 / best;
-        println!(
-            "{build},{count},{steps},{best:.4},{psps:.0},{}",
-            sizes.bytes() / sizes.particles
-        );
+            let psps = count as f64 * steps as f64 / best;
+            println!(
+                "{build},{count},{steps},{best:.4},{psps:.0},{}",
+                sizes.bytes() / sizes.particles
+            );
+        });
     }
 }

@@ -7,10 +7,9 @@
 //! cargo run --release -p sdpd-examples --example thread_phases
 //! ```
 
+use sdpd::Config;
 use sdpd::exec::{PairPass, Runner};
 use sdpd::scene::Lattice;
-use sdpd::{Config, Params};
-use sdpd_cli::HeapStore;
 use std::time::Instant;
 /// A runner that adds the time spent in its passes.
 struct Timed<R>(R, f64);
@@ -47,30 +46,26 @@ fn main() {
     let n = 44;
     let cfg = Config::reduced(n);
     let lattice = Lattice::solvent([n, n, n], 1.0, 0.05);
-    let params = Params::new(&cfg).expect("parameters");
-    let sizes = lattice.sizes(params.cells());
-    let mut store = HeapStore::new(sizes);
-    let mut sim = lattice
-        .build(params, store.slices(), cfg.kt)
-        .expect("scene");
-    sim.run(2).unwrap();
-    let steps = 15;
-    for rep in 0..2 {
-        let mut r = Timed(sdpd::exec::Serial, 0.0);
-        sim.run_with(steps, &mut r).unwrap();
-        print!("rep {rep}: serial {:.1}", r.1 * 1e3 / steps as f64);
-        for h in [1, 2] {
-            let mut r = Timed(Halves(h), 0.0);
+    sdpd_examples::with_lattice(&cfg, &lattice, |sim, _| {
+        sim.run(2).unwrap();
+        let steps = 15;
+        for rep in 0..2 {
+            let mut r = Timed(sdpd::exec::Serial, 0.0);
             sim.run_with(steps, &mut r).unwrap();
-            print!("  {h} range(s) {:.1}", r.1 * 1e3 / steps as f64);
+            print!("rep {rep}: serial {:.1}", r.1 * 1e3 / steps as f64);
+            for h in [1, 2] {
+                let mut r = Timed(Halves(h), 0.0);
+                sim.run_with(steps, &mut r).unwrap();
+                print!("  {h} range(s) {:.1}", r.1 * 1e3 / steps as f64);
+            }
+            let mut r = Timed(sdpd_cli::parallel::Threads::new(2), 0.0);
+            let t = Instant::now();
+            sim.run_with(steps, &mut r).unwrap();
+            println!(
+                "  2 threads: passes {:.1}, step {:.1} ms",
+                r.1 * 1e3 / steps as f64,
+                t.elapsed().as_secs_f64() * 1e3 / steps as f64
+            );
         }
-        let mut r = Timed(sdpd_cli::parallel::Threads::new(2), 0.0);
-        let t = Instant::now();
-        sim.run_with(steps, &mut r).unwrap();
-        println!(
-            "  2 threads: passes {:.1}, step {:.1} ms",
-            r.1 * 1e3 / steps as f64,
-            t.elapsed().as_secs_f64() * 1e3 / steps as f64
-        );
-    }
+    });
 }
