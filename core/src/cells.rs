@@ -291,6 +291,26 @@ pub struct Bins<'s> {
     pub start: &'s [u32],
 }
 
+impl<'s> Bins<'s> {
+    /// The binning of the first `n` slots of the given arrays (`near` as x, y, z).
+    pub(crate) fn first(
+        n: usize,
+        near: [&'s [f32]; 3],
+        order: &'s [u32],
+        start: &'s [u32],
+    ) -> Self {
+        Bins {
+            near: Near {
+                x: &near[0][..n],
+                y: &near[1][..n],
+                z: &near[2][..n],
+            },
+            order: &order[..n],
+            start,
+        }
+    }
+}
+
 const BLOCK: usize = 64;
 
 /// Per-scan work space, made once per pass.

@@ -29,10 +29,8 @@ pub trait PairPass: Sync {
     /// Number of cells.
     fn cells(&self) -> usize;
 
-    /// Number of slots (particles).
-    fn slots(&self) -> usize;
-
-    /// The first slot of cell `c` (`slots()` for `c = cells()`); increasing in `c`.
+    /// The first slot of cell `c` (the number of slots, i.e. particles, for
+    /// `c = cells()`); increasing in `c`.
     fn first_slot(&self, c: usize) -> usize;
 
     /// Compute the pairs whose first cell is in `cells`, in the pass's order, as

@@ -188,7 +188,7 @@ impl Bits {
     }
 }
 
-impl crate::ziggurat::Bits32 for Bits {
+impl Bits32 for Bits {
     #[inline(always)]
     fn next_u32(&mut self) -> u32 {
         if self.used < 4 {
@@ -315,24 +315,27 @@ impl Shape {
                 Vec3::zeros()
             }
         } else {
-            let g = s.normal_vec(self.dim);
-            g * self.sa + r * ((self.sab - self.sa) * g.dot(r) * inv_len2)
+            shaped(&s.normal_vec(self.dim), r, inv_len2, self.sa, self.sab)
         }
     }
 }
 
 /// Sample a vector of covariance `alpha I + beta e e^T` from iid deviates `g`:
 /// `sqrt(alpha) g + (sqrt(alpha + beta) - sqrt(alpha)) (g.e) e`, written with
-/// `sa = sqrt(alpha)` and `sab = sqrt(alpha + beta)` precomputed. `e` must be a unit
-/// vector.
+/// `sa = sqrt(alpha)` and `sab = sqrt(alpha + beta)` precomputed, and with the
+/// direction given as any vector `r` and `inv_r2 = 1/|r|^2` (`e = r/|r|`, so
+/// `(g.e) e = r (g.r)/|r|^2`; for a unit `e`, pass `e` and 1).
 ///
 /// ```
 /// use sdpd::{Vec3, noise::shaped};
 /// let e = Vec3::new(1.0, 0.0, 0.0);
-/// let v = shaped(&Vec3::new(1.0, 1.0, 0.0), &e, 1.0, 2.0);
+/// let v = shaped(&Vec3::new(1.0, 1.0, 0.0), &e, 1.0, 1.0, 2.0);
 /// assert_eq!((v.x, v.y), (2.0, 1.0));
+/// // The same direction, not normalised.
+/// let w = shaped(&Vec3::new(1.0, 1.0, 0.0), &(e * 4.0), 1.0 / 16.0, 1.0, 2.0);
+/// assert_eq!((w.x, w.y), (2.0, 1.0));
 /// ```
 #[inline(always)]
-pub fn shaped(g: &Vec3, e: &Vec3, sa: Real, sab: Real) -> Vec3 {
-    g * sa + e * ((sab - sa) * g.dot(e))
+pub fn shaped(g: &Vec3, r: &Vec3, inv_r2: Real, sa: Real, sab: Real) -> Vec3 {
+    g * sa + r * ((sab - sa) * g.dot(r) * inv_r2)
 }

@@ -18,7 +18,7 @@
 //! [`crate::noise`] divided by `dt`. In 2D the `espanol-revenga` coefficient
 //! `a = 8 eta/5` gives shear viscosity `eta` and bulk viscosity `2 eta/5`.
 
-use crate::cells::{Bins, CellGrid, Near, NearMut, min_image};
+use crate::cells::{Bins, CellGrid, NearMut, min_image};
 use crate::error::{Quantity, StepError};
 use crate::exec::{PairPass, Runner};
 use crate::fene::Bond;
@@ -47,15 +47,12 @@ pub(crate) struct Binning<'s> {
 impl Binning<'_> {
     /// The binning of the last [`CellGrid::bin`] over `n` particles.
     fn bins(&self, n: usize) -> Bins<'_> {
-        Bins {
-            near: Near {
-                x: &self.near_x[..n],
-                y: &self.near_y[..n],
-                z: &self.near_z[..n],
-            },
-            order: &self.order[..n],
-            start: self.cell_start,
-        }
+        Bins::first(
+            n,
+            [self.near_x, self.near_y, self.near_z],
+            self.order,
+            self.cell_start,
+        )
     }
 }
 
@@ -83,10 +80,6 @@ impl PairPass for DensityPass<'_> {
 
     fn cells(&self) -> usize {
         self.grid.cells()
-    }
-
-    fn slots(&self) -> usize {
-        self.pos.len()
     }
 
     fn first_slot(&self, c: usize) -> usize {
@@ -305,10 +298,6 @@ impl PairPass for ForcePass<'_> {
 
     fn cells(&self) -> usize {
         self.grid.cells()
-    }
-
-    fn slots(&self) -> usize {
-        self.st.pos.len()
     }
 
     fn first_slot(&self, c: usize) -> usize {

@@ -358,15 +358,12 @@ impl<'a> Sim<'a> {
         let d = sdpd::Dens {
             pterm: &self.s.pterm[..self.n],
             inv_d: &self.s.inv_d[..self.n],
-            bins: crate::cells::Bins {
-                near: crate::cells::Near {
-                    x: &self.s.near_x[..self.n],
-                    y: &self.s.near_y[..self.n],
-                    z: &self.s.near_z[..self.n],
-                },
-                order: &self.s.order[..self.n],
-                start: self.s.cell_start,
-            },
+            bins: crate::cells::Bins::first(
+                self.n,
+                [self.s.near_x, self.s.near_y, self.s.near_z],
+                self.s.order,
+                self.s.cell_start,
+            ),
         };
         sdpd::pair_forces(&self.params, &self.grid, self.current(), d, self.step, f);
     }

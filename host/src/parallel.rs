@@ -77,18 +77,14 @@ impl Runner for Threads {
             parts.push((cuts[k]..cuts[k + 1], part));
             rest = tail;
         }
+        // The first range on the calling thread, the others on workers.
+        let mut parts = parts.into_iter();
+        let (slots, part) = parts.next().expect("t >= 2 ranges");
         std::thread::scope(|s| {
-            let mut mine = None;
-            for (k, (slots, part)) in parts.into_iter().enumerate() {
-                if k == 0 {
-                    mine = Some((slots, part));
-                } else {
-                    s.spawn(move || run_slots(pass, slots, part));
-                }
+            for (slots, part) in parts {
+                s.spawn(move || run_slots(pass, slots, part));
             }
-            if let Some((slots, part)) = mine {
-                run_slots(pass, slots, part);
-            }
+            run_slots(pass, slots, part);
         });
     }
 }

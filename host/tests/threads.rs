@@ -127,7 +127,6 @@ struct Checked;
 impl Runner for Checked {
     fn run<P: PairPass>(&mut self, pass: &P, acc: &mut [P::Acc]) {
         let cells = pass.cells();
-        assert_eq!(pass.slots(), acc.len());
         assert_eq!(pass.first_slot(0), 0);
         assert_eq!(
             pass.first_slot(cells),
