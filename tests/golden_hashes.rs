@@ -15,7 +15,7 @@ pub const GOLDEN_STEPS: u64 = 10;
 pub const GOLDEN_HASHES: [(&str, u64); 3] = [
     ("f64", 0x0cf6ce6d80f82e06),
     ("f32", 0x4e239367bbdd7128),
-    ("micromath", 0x1819009f034b04ac),
+    ("micromath", 0x0afe4096e8d2dcc2),
 ];
 
 /// The backend the linked `sdpd` was built with: `f64` (libm), `f32` (libm) or

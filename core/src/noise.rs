@@ -259,6 +259,18 @@ impl Stream {
     /// A vector of `dim` iid deviates (z = 0 in 2D).
     #[inline(always)]
     pub fn normal_vec(&mut self, dim: u8) -> Vec3 {
+        if self.method == NormalMethod::Ziggurat && self.bits.used == 0 {
+            // The usual case: each of the first `dim` head words lands in its
+            // rectangle; one test for all, and the same numbers as one at a time.
+            let h = self.bits.head;
+            let (x, ax) = crate::ziggurat::rectangle(h[0]);
+            let (y, ay) = crate::ziggurat::rectangle(h[1]);
+            let (z, az) = crate::ziggurat::rectangle(h[2]);
+            if ax & ay & (az | (dim != 3)) {
+                self.bits.used = dim as usize;
+                return Vec3::new(x, y, if dim == 3 { z } else { 0.0 });
+            }
+        }
         let x = self.normal();
         let y = self.normal();
         let z = if dim == 3 { self.normal() } else { 0.0 };

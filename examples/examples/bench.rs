@@ -32,6 +32,7 @@ fn main() {
     let mut cases: Vec<String> = Vec::new();
     let mut list = false;
     let mut threads = 1usize;
+    let mut normals = sdpd::noise::NormalMethod::Ziggurat;
     let mut i = 0;
     while i < args.len() {
         let value = || args.get(i + 1).cloned().unwrap_or_default();
@@ -40,6 +41,12 @@ fn main() {
             "--n" => n = value().parse().expect("--n SITES"),
             "--case" => cases.push(value()),
             "--threads" => threads = value().parse().expect("--threads N"),
+            "--normals" => {
+                normals = sdpd::noise::NormalMethod::from_name(&value()).unwrap_or_else(|| {
+                    eprintln!("--normals: ziggurat, box-muller or uniform");
+                    std::process::exit(2)
+                })
+            }
             "--list" => {
                 list = true;
                 i += 1;
@@ -135,6 +142,7 @@ fn main() {
         let mut cfg = Config::reduced(n);
         cfg.kt = r.kt as sdpd::Real;
         cfg.noise = r.noise;
+        cfg.normals = normals;
         if r.body {
             cfg.body = BodyForce::ReversePoiseuille { g: 0.01 };
         }
