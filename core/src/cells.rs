@@ -196,18 +196,29 @@ impl CellGrid {
             }
             let own = meets(c0, c1);
             // Segment 0 is the cell itself (each unordered pair once: slots after
-            // `a`), then the half stencil. One loop, so `f` is inlined at one site.
-            for s in 0..=stencil.len() {
-                let (d, shift) = if s == 0 {
-                    (c, [0.0; 3])
+            // `a`), then the half stencil, each neighbour cell joined to the segment
+            // before it when its slots follow on under the same shift (a row of cells
+            // along the last axis is one scan). The pairs, and the order in which each
+            // particle meets them, are those of one cell at a time.
+            let mut segs = [(0usize, 0usize, [0.0 as Real; 3]); 14];
+            segs[0] = (c0, c1, [0.0; 3]);
+            let mut count = 1;
+            for o in stencil {
+                let (jx, sx) = wrap(ix, o[0], nx, self.len[0]);
+                let (jy, sy) = wrap(iy, o[1], ny, self.len[1]);
+                let (jz, sz) = wrap(iz, o[2], nz, self.len[2]);
+                let d = (jx * ny + jy) * nz + jz;
+                let (d0, d1, shift) = (start[d] as usize, end(d), [sx, sy, sz]);
+                let last = &mut segs[count - 1];
+                if d0 == last.1 && shift == last.2 {
+                    last.1 = d1;
                 } else {
-                    let o = stencil[s - 1];
-                    let (jx, sx) = wrap(ix, o[0], nx, self.len[0]);
-                    let (jy, sy) = wrap(iy, o[1], ny, self.len[1]);
-                    let (jz, sz) = wrap(iz, o[2], nz, self.len[2]);
-                    ((jx * ny + jy) * nz + jz, [sx, sy, sz])
-                };
-                let (d0, d1) = (start[d] as usize, end(d));
+                    segs[count] = (d0, d1, shift);
+                    count += 1;
+                }
+            }
+            // One loop over the segments, so `f` is inlined at one site.
+            for (s, &(d0, d1, shift)) in segs[..count].iter().enumerate() {
                 if !(own || meets(d0, d1)) {
                     continue;
                 }
