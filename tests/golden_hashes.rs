@@ -13,9 +13,9 @@ pub const GOLDEN_STEPS: u64 = 10;
 
 /// Expected `sim.state_hash()` after [`GOLDEN_STEPS`] steps, by backend name.
 pub const GOLDEN_HASHES: [(&str, u64); 3] = [
-    ("f64", 0x0cf6ce6d80f82e06),
-    ("f32", 0x4e239367bbdd7128),
-    ("micromath", 0x0afe4096e8d2dcc2),
+    ("f64", 0xcf62b456f190e629),
+    ("f32", 0xe6c6076957b37785),
+    ("micromath", 0xf70c9a73d0052a91),
 ];
 
 /// The backend the linked `sdpd` was built with: `f64` (libm), `f32` (libm) or

@@ -55,6 +55,8 @@ pub struct Kernel {
     inv_scale: Real,
     /// Normalisation `sigma / h_k^D`.
     norm: Real,
+    /// Lucy: `sqrt(12 norm / h_k^2)`, so that `sqrt(F) = root (1 - q)`.
+    root: Real,
 }
 
 impl Kernel {
@@ -87,11 +89,13 @@ impl Kernel {
         if dim != 2 {
             norm /= scale;
         }
+        let inv_scale = 1.0 / scale;
         Kernel {
             kind,
             support,
-            inv_scale: 1.0 / scale,
+            inv_scale,
             norm,
+            root: math::sqrt(12.0 * norm * inv_scale * inv_scale),
         }
     }
 
@@ -157,6 +161,25 @@ impl Kernel {
                 let a = 1.0 - q;
                 20.0 * a * a * a
             }
+        }
+    }
+}
+
+impl Kernel {
+    /// `sqrt(F(r))`, zero outside the support (the pair noise's amplitude goes with
+    /// it): for Lucy in closed form, `sqrt(12 sigma / h^(D+2)) (1 - q)`, with no
+    /// square root of its own; a square root of [`Kernel::f`] for the others.
+    #[inline(always)]
+    pub fn sqrt_f(&self, r: Real) -> Real {
+        match self.kind {
+            KernelKind::Lucy => {
+                let q = r * self.inv_scale;
+                if q >= 1.0 {
+                    return 0.0;
+                }
+                self.root * (1.0 - q)
+            }
+            _ => math::sqrt(self.f(r)),
         }
     }
 }

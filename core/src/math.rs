@@ -140,6 +140,12 @@ pub fn abs(x: Real) -> Real {
     if x < 0.0 { -x } else { x }
 }
 
+/// `x` with its sign flipped when `flip`: exact, and without a branch on `flip`.
+#[inline(always)]
+pub fn negate_if(x: Real, flip: bool) -> Real {
+    Real::from_bits(x.to_bits() ^ ((flip as crate::RealBits) << (crate::RealBits::BITS - 1)))
+}
+
 /// Round to the nearest integer, halves away from zero.
 #[inline(always)]
 pub fn round(x: Real) -> Real {
@@ -169,5 +175,9 @@ mod tests {
         assert_eq!(max(-0.0, 0.0).to_bits(), (0.0 as Real).to_bits());
         assert_eq!(min(1.0, 2.0), 1.0);
         assert_eq!(round(2.5), 3.0);
+        for x in [1.5, -0.25, 0.0, -0.0, 3e-300 as Real] {
+            assert_eq!(negate_if(x, true).to_bits(), (-x).to_bits());
+            assert_eq!(negate_if(x, false).to_bits(), x.to_bits());
+        }
     }
 }

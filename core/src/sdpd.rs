@@ -440,29 +440,35 @@ fn pairs<
             let inv_r2 = if r2 > 0.0 { 1.0 / r2 } else { 0.0 };
             let vij = st.vel[i] - st.vel[j];
             let mut fij = rij * ((pterm[sa] + pterm[sb]) * fk);
-            let gamma = match FRICTION {
+            // The friction coefficient is `gamma = c F`, `c` from the densities.
+            let c = match FRICTION {
                 MORRIS => {
-                    let g = eta * (inv_d[sa] * inv_d[sa] + inv_d[sb] * inv_d[sb]) * fk;
-                    fij -= vij * g;
-                    g
+                    let c = eta * (inv_d[sa] * inv_d[sa] + inv_d[sb] * inv_d[sb]);
+                    fij -= vij * (c * fk);
+                    c
                 }
                 ER => {
-                    let g = er_a * fk * inv_d[sa] * inv_d[sb];
-                    fij -= (vij + rij * (rij.dot(&vij) * inv_r2)) * g;
-                    g
+                    let c = er_a * inv_d[sa] * inv_d[sb];
+                    fij -= (vij + rij * (rij.dot(&vij) * inv_r2)) * (c * fk);
+                    c
                 }
                 _ => {
-                    let g = central_b * (inv_d[sa] * inv_d[sa] + inv_d[sb] * inv_d[sb]) * fk;
-                    fij -= rij * (g * rij.dot(&vij) * inv_r2);
-                    g
+                    let c = central_b * (inv_d[sa] * inv_d[sa] + inv_d[sb] * inv_d[sb]);
+                    fij -= rij * (c * fk * rij.dot(&vij) * inv_r2);
+                    c
                 }
             };
             if NOISE {
                 let (a, b) = (st.id[i], st.id[j]);
-                let (lo, hi, sgn) = if a < b { (a, b, 1.0) } else { (b, a, -1.0) };
+                let (lo, hi) = if a < b { (a, b) } else { (b, a) };
                 let mut s = key.stream(lo, hi, normals);
                 let x = shape.sample_along(&mut s, &rij, r, inv_r2);
-                fij += x * (sgn * math::sqrt(two_kt_dt * gamma));
+                // sqrt(2 kT gamma / dt) = sqrt(2 kT c / dt) sqrt(F): the root of `c`
+                // does not wait for `r`, and Lucy's sqrt(F) needs none. +X on the
+                // lower id: which one that is is a coin flip in cell order, so the
+                // sign is set without a branch.
+                let amp = math::sqrt(two_kt_dt * c) * k.sqrt_f(r);
+                fij += x * math::negate_if(amp, b < a);
             }
             sink(sa, sb, i, j, &rij, &fij);
         },

@@ -50,6 +50,31 @@ fn every_kernel_integrates_to_one() {
 }
 
 #[test]
+fn sqrt_f_squares_to_f() {
+    // The noise amplitude uses sqrt(F) (closed form for Lucy): its square is F to
+    // rounding, inside the support and at its edge, and it vanishes outside.
+    let tol = if sdpd_tests::SINGLE { 1e-5 } else { 1e-13 };
+    for kind in KernelKind::ALL {
+        for dim in [2u8, 3] {
+            let k = Kernel::new(kind, 2.7, dim);
+            for i in 0..=60 {
+                let r = i as Real * 0.05;
+                let (s, f) = (k.sqrt_f(r), k.f(r));
+                assert!(s >= 0.0, "{kind:?} {dim}D r={r}: sqrt F = {s}");
+                assert!(
+                    (s * s - f).abs() <= tol * k.f(0.0),
+                    "{kind:?} {dim}D r={r}: sqrt(F)^2 = {}, F = {f}",
+                    s * s
+                );
+                if r > 2.71 {
+                    assert_eq!(s, 0.0);
+                }
+            }
+        }
+    }
+}
+
+#[test]
 fn derivative_matches_finite_difference() {
     let (step, tol) = if sdpd_tests::SINGLE {
         (1e-3, 2e-2)
