@@ -55,6 +55,8 @@ pub struct Kernel {
     inv_scale: Real,
     /// Normalisation `sigma / h_k^D`.
     norm: Real,
+    /// `norm / h_k^2`, the scale of `F`.
+    fnorm: Real,
     /// Lucy: `sqrt(12 norm / h_k^2)`, so that `sqrt(F) = root (1 - q)`.
     root: Real,
 }
@@ -95,6 +97,7 @@ impl Kernel {
             support,
             inv_scale,
             norm,
+            fnorm: norm * inv_scale * inv_scale,
             root: math::sqrt(12.0 * norm * inv_scale * inv_scale),
         }
     }
@@ -144,7 +147,7 @@ impl Kernel {
     #[inline(always)]
     pub fn f(&self, r: Real) -> Real {
         let q = r * self.inv_scale;
-        let k = self.norm * self.inv_scale * self.inv_scale;
+        let k = self.fnorm;
         k * match self.kind {
             KernelKind::Lucy => {
                 if q >= 1.0 {
