@@ -215,3 +215,33 @@ fn normal_methods_have_their_documented_moments() {
         }
     }
 }
+
+#[test]
+fn a_vector_of_deviates_is_the_deviates_one_at_a_time() {
+    // `normal_vec` tests a pair's first words together (the ziggurat's usual case);
+    // it must give what drawing the deviates one by one gives and leave the stream at
+    // the same place. 20,000 streams of three deviates include a few hundred words
+    // that miss their ziggurat rectangle (about 1.2% of words), so both paths run.
+    for m in methods() {
+        for dim in [2u8, 3] {
+            for b in 1..20_000u32 {
+                let mut v = Stream::new(5, 0, 9, 0, b, m);
+                let mut s = Stream::new(5, 0, 9, 0, b, m);
+                let got = v.normal_vec(dim);
+                let want = [
+                    s.normal(),
+                    s.normal(),
+                    if dim == 3 { s.normal() } else { 0.0 },
+                ];
+                for a in 0..3 {
+                    assert_eq!(got[a].to_bits(), want[a].to_bits(), "{m:?} {dim}D b={b}");
+                }
+                assert_eq!(
+                    v.normal().to_bits(),
+                    s.normal().to_bits(),
+                    "{m:?} {dim}D b={b}: next"
+                );
+            }
+        }
+    }
+}
