@@ -13,9 +13,9 @@ pub const GOLDEN_STEPS: u64 = 10;
 
 /// Expected `sim.state_hash()` after [`GOLDEN_STEPS`] steps, by backend name.
 pub const GOLDEN_HASHES: [(&str, u64); 3] = [
-    ("f64", 0xcf62b456f190e629),
-    ("f32", 0xe6c6076957b37785),
-    ("micromath", 0xf70c9a73d0052a91),
+    ("f64", 0x7dda4d62a32c8be7),
+    ("f32", 0x9090bcad5d32a8f2),
+    ("micromath", 0x542e27ec6062fbf1),
 ];
 
 /// The backend the linked `sdpd` was built with: `f64` (libm), `f32` (libm) or

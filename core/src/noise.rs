@@ -131,6 +131,9 @@ pub(crate) const TAG_PAIR: u64 = 0;
 pub(crate) const TAG_JITTER: u64 = 1;
 pub(crate) const TAG_MAXWELL: u64 = 2;
 
+/// What the second hash of a stream key is taken of: `key ^ SECOND`.
+const SECOND: u64 = 0xD1B5_4A32_D192_ED03;
+
 /// The part of a stream key shared by every pair of one step: `(seed, tag, step)`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct StepKey(u64);
@@ -143,14 +146,15 @@ impl StepKey {
     }
 
     /// The stream of `(a, b)` under this key: the 32-bit halves of
-    /// `s0 = splitmix64(key ^ (a << 32 | b))` and `s1 = splitmix64(s0)`, low half
-    /// first, then (rarely needed: a pair's three ziggurat normals take more than
+    /// `s0 = splitmix64(x)` and `s1 = splitmix64(x ^ SECOND)` with
+    /// `x = key ^ (a << 32 | b)` and the constant `SECOND` (two hashes that do not
+    /// wait for each other), low half first, then (rarely needed: a pair's three ziggurat normals take more than
     /// four words about 4% of the time) an `XorShiftRng` seeded with
     /// `splitmix64(s1)` and `splitmix64(splitmix64(s1))`.
     #[inline(always)]
     pub fn stream(&self, a: u32, b: u32, method: NormalMethod) -> Stream {
-        let s0 = splitmix64(self.0 ^ (((a as u64) << 32) | b as u64));
-        let s1 = splitmix64(s0);
+        let x = self.0 ^ (((a as u64) << 32) | b as u64);
+        let (s0, s1) = (splitmix64(x), splitmix64(x ^ SECOND));
         Stream {
             bits: Bits {
                 head: [s0 as u32, (s0 >> 32) as u32, s1 as u32, (s1 >> 32) as u32],
