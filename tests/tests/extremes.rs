@@ -94,14 +94,14 @@ fn zero_temperature_relaxes_the_jittered_lattice_to_rest_for_every_variant() {
             d.max - d.min
         };
         let mut peak = 0.0;
-        for _ in 0..100 {
+        for _ in 0..200 {
             sim.run(10).expect("stable at kT = 0");
             peak = fmax(peak, observe::kinetic(&sim).energy as f64);
         }
         let last = observe::kinetic(&sim).energy as f64;
         let d = observe::density(&sim);
         println!(
-            "{}: peak kinetic energy {peak:.3e}, after 1000 steps {last:.3e}, density spread {spread0:.4} -> {:.4}",
+            "{}: peak kinetic energy {peak:.3e}, after 2000 steps {last:.3e}, density spread {spread0:.4} -> {:.4}",
             noise.name(),
             d.max - d.min
         );
