@@ -166,9 +166,7 @@ impl Kernel {
             }
         }
     }
-}
 
-impl Kernel {
     /// `sqrt(F(r))`, zero outside the support (the pair noise's amplitude goes with
     /// it): for Lucy in closed form, `sqrt(12 sigma / h^(D+2)) (1 - q)`, with no
     /// square root of its own; a square root of [`Kernel::f`] for the others.

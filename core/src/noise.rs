@@ -148,9 +148,9 @@ impl StepKey {
     /// The stream of `(a, b)` under this key: the 32-bit halves of
     /// `s0 = splitmix64(x)` and `s1 = splitmix64(x ^ SECOND)` with
     /// `x = key ^ (a << 32 | b)` and the constant `SECOND` (two hashes that do not
-    /// wait for each other), low half first, then (rarely needed: a pair's three ziggurat normals take more than
-    /// four words about 4% of the time) an `XorShiftRng` seeded with
-    /// `splitmix64(s1)` and `splitmix64(splitmix64(s1))`.
+    /// wait for each other), low half first, then (rarely needed: a pair's three
+    /// ziggurat normals take more than four words about 4% of the time) an
+    /// `XorShiftRng` seeded with `splitmix64(s1)` and `splitmix64(splitmix64(s1))`.
     #[inline(always)]
     pub fn stream(&self, a: u32, b: u32, method: NormalMethod) -> Stream {
         let x = self.0 ^ (((a as u64) << 32) | b as u64);

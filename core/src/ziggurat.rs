@@ -171,7 +171,7 @@ fn uni<G: Bits32>(g: &mut G) -> Real {
 
 /// The ziggurat's fast path for the word `hz`: the deviate it gives when the word
 /// lands inside its layer's rectangle, and whether it does (about 99% of words).
-/// [`normal`] takes exactly this path first.
+/// [`normal`] takes this path for every word it draws.
 #[inline(always)]
 pub(crate) fn rectangle(hz: u32) -> (Real, bool) {
     let t = &TABLES;
@@ -183,20 +183,20 @@ pub(crate) fn rectangle(hz: u32) -> (Real, bool) {
 /// A standard normal deviate drawn from `g`.
 #[inline(always)]
 pub(crate) fn normal<G: Bits32>(g: &mut G) -> Real {
-    let t = &TABLES;
-    let mut hz = g.next_u32() as i32;
-    let mut iz = (hz & 127) as usize;
-    if hz.unsigned_abs() < t.k[iz] {
-        return hz as Real * t.w[iz];
-    }
     loop {
+        let hz = g.next_u32();
+        let (x, inside) = rectangle(hz);
+        if inside {
+            return x;
+        }
+        let iz = (hz & 127) as usize;
         if iz == 0 {
             // The tail beyond R (Marsaglia 1964).
             loop {
                 let x = -math::ln(uni(g)) / R as Real;
                 let y = -math::ln(uni(g));
                 if y + y >= x * x {
-                    return if hz > 0 {
+                    return if (hz as i32) > 0 {
                         R as Real + x
                     } else {
                         -(R as Real) - x
@@ -204,14 +204,8 @@ pub(crate) fn normal<G: Bits32>(g: &mut G) -> Real {
                 }
             }
         }
-        let x = hz as Real * t.w[iz];
         if wedge(iz, x, uni(g)) {
             return x;
-        }
-        hz = g.next_u32() as i32;
-        iz = (hz & 127) as usize;
-        if hz.unsigned_abs() < t.k[iz] {
-            return hz as Real * t.w[iz];
         }
     }
 }
@@ -222,7 +216,7 @@ pub(crate) fn normal<G: Bits32>(g: &mut G) -> Real {
 #[inline]
 fn wedge(iz: usize, x: Real, u: Real) -> bool {
     let t = &TABLES;
-    let chord = (t.edge[iz] - math::abs(x)) * t.inv_width[iz];
+    let chord = chord(iz, x);
     if u < chord + t.lo[iz] {
         return true;
     }
@@ -230,6 +224,14 @@ fn wedge(iz: usize, x: Real, u: Real) -> bool {
         return false;
     }
     exact_wedge(iz, x, u)
+}
+
+/// The chord of layer `iz`'s wedge at `x`, in units of the wedge test's uniform:
+/// 1 at the layer's inner edge, 0 at its outer one.
+#[inline]
+fn chord(iz: usize, x: Real) -> Real {
+    let t = &TABLES;
+    (t.edge[iz] - math::abs(x)) * t.inv_width[iz]
 }
 
 /// The wedge test evaluated as written.
@@ -272,7 +274,7 @@ mod tests {
                 for b in 0..200 {
                     let u = (b as Real + 0.5) / 200.0;
                     let x = if b % 2 == 0 { x } else { -x };
-                    let chord = (t.edge[iz] - math::abs(x)) * t.inv_width[iz];
+                    let chord = chord(iz, x);
                     // The decision in f64 with libm's exp, whatever the backend.
                     let (f0, f1, xd) = (t.f[iz - 1] as f64, t.f[iz] as f64, x as f64);
                     let exact = f1 + u as f64 * (f0 - f1) < libm::exp(-0.5 * xd * xd);
