@@ -1,76 +1,59 @@
-//! What a long run's mixing costs: the 44^3 benchmark fluid (Lucy h = 2.7 dx,
-//! espanol-revenga noise at kT = 1, f64) with particle ids, which order the storage,
-//! given along the lattice (`ordered`, as a freshly built scene) or in a random
-//! spatial order (`shuffle`, as after a long run has mixed the fluid).
+//! What a long run's mixing costs: the 44^3 benchmark fluid of `bench` (Lucy
+//! h = 2.7 dx, espanol-revenga noise at kT = 1, f64) as built, with particle ids (which
+//! order the storage) along the lattice, or (`shuffle`) the same particles relabelled
+//! with ids in a random order, so that the storage is in a random spatial order, as
+//! after a long run has mixed the fluid.
 //!
 //! ```text
 //! cargo run --release -p sdpd-examples --example mixed [-- shuffle]
 //! ```
+
+use sdpd::scene::Lattice;
 use sdpd::sim::{Builder, Particle};
-use sdpd::{Config, Params, Sizes, Vec3};
+use sdpd::{Config, Params, Sim};
 use sdpd_cli::HeapStore;
 use std::time::Instant;
+
+/// Time 20 steps after 2 of warm-up and print the rate.
+fn time(name: &str, sim: &mut Sim<'_>) {
+    sim.run(2).expect("warm-up");
+    let t = Instant::now();
+    sim.run(20).expect("run");
+    let rate = sim.len() as f64 * 20.0 / t.elapsed().as_secs_f64();
+    println!("{name} {rate:.0} particle-steps/s");
+}
+
 fn main() {
     let shuffle = std::env::args().nth(1).as_deref() == Some("shuffle");
-    let n = 44u32;
+    let n = 44;
     let mut cfg = Config::reduced(n);
     cfg.kt = 1.0;
-    let params = Params::new(&cfg).unwrap();
-    let np = (n * n * n) as usize;
-    let sizes = Sizes {
-        particles: np,
-        cells: params.cells(),
-        bonds: 0,
-        chains: 0,
-    };
-    let mut store = HeapStore::new(sizes);
-    let mut b = Builder::new(params, store.slices()).unwrap();
-    let mut perm: Vec<usize> = (0..np).collect();
-    if shuffle {
-        let mut x = 88172645463325252u64;
-        for i in (1..np).rev() {
+    let lattice = Lattice::solvent([n, n, n], 1.0, 0.05);
+    sdpd_examples::with_lattice(&cfg, &lattice, |sim, sizes| {
+        if !shuffle {
+            return time("ordered", sim);
+        }
+        // A random permutation of the ids (Fisher-Yates on a xorshift stream).
+        let mut ids: Vec<u32> = (0..sim.len() as u32).collect();
+        let mut x = 88_172_645_463_325_252u64;
+        for i in (1..ids.len()).rev() {
             x ^= x << 13;
             x ^= x >> 7;
             x ^= x << 17;
-            perm.swap(i, (x % (i as u64 + 1)) as usize);
+            ids.swap(i, (x % (i as u64 + 1)) as usize);
         }
-    }
-    let mut x = 1234567u64;
-    let mut u = || {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
-    for (id, &site) in perm.iter().enumerate() {
-        let (i, j, k) = (
-            site / (n * n) as usize,
-            (site / n as usize) % n as usize,
-            site % n as usize,
-        );
-        let pos = Vec3::new(
-            i as f64 + 0.5 + 0.1 * u(),
-            j as f64 + 0.5 + 0.1 * u(),
-            k as f64 + 0.5 + 0.1 * u(),
-        );
-        let vel = Vec3::new(u(), u(), u()) * 3.4;
-        b.add_particle(Particle {
-            id: id as u32,
-            kind: 0,
-            pos,
-            vel,
-        })
-        .unwrap();
-    }
-    b.zero_momentum();
-    let mut sim = b.build().unwrap();
-    sim.run(2).unwrap();
-    let t = Instant::now();
-    sim.run(20).unwrap();
-    let s = t.elapsed().as_secs_f64();
-    println!(
-        "{} {:.0} particle-steps/s",
-        if shuffle { "shuffled" } else { "ordered" },
-        np as f64 * 20.0 / s
-    );
+        let mut store = HeapStore::new(sizes);
+        let params = Params::new(&cfg).expect("parameters");
+        let mut b = Builder::new(params, store.slices()).expect("storage");
+        for k in 0..sim.len() {
+            let p = Particle {
+                id: ids[k],
+                kind: sim.kinds()[k],
+                pos: sim.positions()[k],
+                vel: sim.velocities()[k],
+            };
+            b.add_particle(p).expect("capacity");
+        }
+        time("shuffled", &mut b.build().expect("scene"));
+    });
 }

@@ -20,20 +20,12 @@ impl<R: Runner> Runner for Timed<R> {
         self.1 += t.elapsed().as_secs_f64();
     }
 }
-/// `run_slots` over `.0` cell-aligned ranges of equal particle count, one after another.
+/// `run_slots` over the `.0` ranges `Threads::new(.0)` would use, one after another.
 struct Halves(usize);
 impl Runner for Halves {
     fn run<P: PairPass>(&mut self, pass: &P, acc: &mut [P::Acc]) {
-        let n = acc.len();
         let t = self.0;
-        let mut cuts: Vec<usize> = (0..=t).map(|k| k * n / t).collect();
-        for c in cuts.iter_mut().take(t).skip(1) {
-            let mut cell = 0;
-            while pass.first_slot(cell) < *c {
-                cell += 1;
-            }
-            *c = pass.first_slot(cell);
-        }
+        let cuts = sdpd_cli::parallel::cuts(pass, acc.len(), t);
         let mut rest = acc;
         for k in 0..t {
             let (part, tail) = rest.split_at_mut(cuts[k + 1] - cuts[k]);

@@ -57,6 +57,18 @@ fn first_cell_from<P: PairPass>(pass: &P, slot: usize) -> usize {
     lo
 }
 
+/// Where [`Threads`] cuts the `n` slots of `pass` into `t` ranges: range `k` is
+/// `cuts[k]..cuts[k + 1]`, the slots of the cells from the first one whose first slot
+/// is at or after `k n / t` (`t + 1` entries, from 0 to `n`).
+pub fn cuts<P: PairPass>(pass: &P, n: usize, t: usize) -> Vec<usize> {
+    let mut cuts: Vec<usize> = (0..t)
+        .map(|k| pass.first_slot(first_cell_from(pass, k * n / t)))
+        .collect();
+    cuts[0] = 0;
+    cuts.push(n);
+    cuts
+}
+
 impl Runner for Threads {
     fn run<P: PairPass>(&mut self, pass: &P, acc: &mut [P::Acc]) {
         let n = acc.len();
@@ -64,12 +76,7 @@ impl Runner for Threads {
         if t <= 1 {
             return Serial.run(pass, acc);
         }
-        // Range k: the slots of the cells from the first one at or after k n / t.
-        let mut cuts: Vec<usize> = (0..t)
-            .map(|k| pass.first_slot(first_cell_from(pass, k * n / t)))
-            .collect();
-        cuts[0] = 0;
-        cuts.push(n);
+        let cuts = cuts(pass, n, t);
         let mut parts = Vec::with_capacity(t);
         let mut rest = acc;
         for k in 0..t {
