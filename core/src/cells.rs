@@ -178,7 +178,6 @@ impl CellGrid {
         mut f: F,
     ) {
         let Bins { near, order, start } = bins;
-        let mut scratch = Scratch::new();
         let n = pos.len() as u32;
         let nc = self.cells();
         let rc2 = cutoff * cutoff;
@@ -235,7 +234,7 @@ impl CellGrid {
                         near.z[a] - shift32[2],
                     ];
                     let from = if s == 0 { a + 1 } else { d0 };
-                    scan(&mut scratch, qi, near, from..d1, wide2, |b| {
+                    scan(qi, near, from..d1, wide2, |b| {
                         let j = order[b] as usize;
                         let rij = pi - pos[j];
                         let r2 = rij.norm_squared();
@@ -322,31 +321,44 @@ impl<'s> Bins<'s> {
     }
 }
 
+/// Candidates tested per block: one bit each in a `u64` mask.
 const BLOCK: usize = 64;
 
-/// Per-scan work space, made once per pass.
-struct Scratch {
-    r2: [f32; BLOCK],
-    hits: [u32; BLOCK],
-}
-
-impl Scratch {
-    fn new() -> Self {
-        Scratch {
-            r2: [0.0; BLOCK],
-            hits: [0; BLOCK],
-        }
+/// `BIT[t] = 1 << t`: the mask bit of lane `t` of a half block, as a table so that
+/// the candidate test builds the mask in SIMD lanes (compare, and, or).
+const BIT: [u32; 32] = {
+    let mut b = [0u32; 32];
+    let mut i = 0;
+    while i < 32 {
+        b[i] = 1 << i;
+        i += 1;
     }
+    b
+};
+
+/// The candidate mask of up to 32 slots: bit `t` set when slot `t` of `xs`, `ys`,
+/// `zs` lies within `sqrt(wide2)` of `q`. One loop over the coordinate arrays that
+/// compiles to packed subtractions, products, compares and an or-reduction.
+#[inline(always)]
+fn half_mask(q: [f32; 3], xs: &[f32], ys: &[f32], zs: &[f32], wide2: f32) -> u32 {
+    let n = xs.len();
+    let (ys, zs, bit) = (&ys[..n], &zs[..n], &BIT[..n]);
+    let mut m = 0u32;
+    for t in 0..n {
+        let (dx, dy, dz) = (q[0] - xs[t], q[1] - ys[t], q[2] - zs[t]);
+        let r2 = dx * dx + dy * dy + dz * dz;
+        m |= 0u32.wrapping_sub((r2 < wide2) as u32) & bit[t];
+    }
+    m
 }
 
 /// Hand every slot `b` in `range` whose `f32` position lies within `sqrt(wide2)` of
-/// `q` to `hit`, in increasing order. A block of squared distances is computed in
-/// one loop over the coordinate arrays (it vectorises), then the slots are kept
-/// without branches (each is written, and kept only if it passes), so a pass rate
-/// near 1/6, typical of a cell scan, costs no mispredicted branches.
+/// `q` to `hit`, in increasing order. Each block of 64 slots is tested into a bit
+/// mask without branches ([`half_mask`]), then its set bits are visited lowest
+/// first, so a pass rate near 1/6, typical of a cell scan, costs no mispredicted
+/// branch per candidate and a few instructions per hit.
 #[inline(always)]
 fn scan<H: FnMut(usize)>(
-    w: &mut Scratch,
     q: [f32; 3],
     near: Near<'_>,
     range: core::ops::Range<usize>,
@@ -360,20 +372,19 @@ fn scan<H: FnMut(usize)>(
         } else {
             range.end
         };
-        let len = stop - k;
-        let (xs, ys, zs) = (&near.x[k..stop], &near.y[k..stop], &near.z[k..stop]);
-        let r2 = &mut w.r2[..len];
-        for t in 0..len {
-            let (dx, dy, dz) = (q[0] - xs[t], q[1] - ys[t], q[2] - zs[t]);
-            r2[t] = dx * dx + dy * dy + dz * dz;
-        }
-        let mut m = 0usize;
-        for (t, &r) in r2.iter().enumerate() {
-            w.hits[m & (BLOCK - 1)] = (k + t) as u32;
-            m += (r < wide2) as usize;
-        }
-        for &b in &w.hits[..m] {
-            hit(b as usize);
+        let mid = if stop - k > 32 { k + 32 } else { stop };
+        let lo = half_mask(q, &near.x[k..mid], &near.y[k..mid], &near.z[k..mid], wide2);
+        let hi = half_mask(
+            q,
+            &near.x[mid..stop],
+            &near.y[mid..stop],
+            &near.z[mid..stop],
+            wide2,
+        );
+        let mut m = (hi as u64) << 32 | lo as u64;
+        while m != 0 {
+            hit(k + m.trailing_zeros() as usize);
+            m &= m - 1;
         }
         k = stop;
     }

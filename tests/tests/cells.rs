@@ -188,3 +188,28 @@ fn pairs_at_the_cutoff_are_decided_by_the_exact_test() {
     assert!(expect.len() > 800, "{} pairs inside", expect.len());
     assert_eq!(found, expect);
 }
+
+#[test]
+fn dense_cells_span_several_scan_blocks() {
+    // About 60 particles a cell: a scan segment of one to three cells holds from
+    // under 32 to well over 64 candidates, so the candidate test's half blocks,
+    // whole blocks and partial last blocks all occur (a lost or repeated mask bit
+    // shows as a pair count or pair mismatch).
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut uniform = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as Real / (1u64 << 53) as Real
+    };
+    for (dim, n) in [(3u8, 1700usize), (2, 600)] {
+        let len: [Real; 3] = [3.3, 3.2, if dim == 3 { 3.1 } else { 1.0 }];
+        let pos: Vec<Vec3> = (0..n)
+            .map(|_| {
+                let z = if dim == 3 { uniform() * len[2] } else { 0.0 };
+                Vec3::new(uniform() * len[0], uniform() * len[1], z)
+            })
+            .collect();
+        check(dim, len, 1.0, &pos);
+    }
+}
