@@ -247,6 +247,42 @@ impl CellGrid {
         }
     }
 
+    /// The longest run of cells in `cells` whose pairs (as the first cell of the half
+    /// stencil) all have their second cell in `cells` too: whole rows of cells along
+    /// the last axis, each of whose neighbour rows lies in `cells` (empty if none).
+    /// A pass over a range of slots can add these pairs' shares without asking
+    /// whether each slot is its own ([`crate::exec::run_slots`]).
+    pub fn interior(&self, cells: core::ops::Range<usize>) -> core::ops::Range<usize> {
+        let [nx, ny, nz] = self.n;
+        let end = if cells.end < self.cells() {
+            cells.end
+        } else {
+            self.cells()
+        };
+        // Rows wholly inside `cells`.
+        let (r0, r1) = (cells.start.div_ceil(nz), end / nz);
+        let inside = |r: usize| r >= r0 && r < r1;
+        // Neighbour rows of row (ix, iy): the half stencil's (x, y) offsets.
+        const ROWS: [[i32; 2]; 4] = [[0, 1], [1, -1], [1, 0], [1, 1]];
+        let ok = |r: usize| {
+            let (ix, iy) = (r / ny, r % ny);
+            ROWS.iter().all(|o| {
+                let jx = (ix as i64 + o[0] as i64).rem_euclid(nx as i64) as usize;
+                let jy = (iy as i64 + o[1] as i64).rem_euclid(ny as i64) as usize;
+                inside(jx * ny + jy)
+            })
+        };
+        let (mut best, mut run) = ((r0, r0), r0);
+        for r in r0..r1.max(r0) {
+            if !ok(r) {
+                run = r + 1;
+            } else if r + 1 - run > best.1 - best.0 {
+                best = (run, r + 1);
+            }
+        }
+        best.0 * nz..best.1 * nz
+    }
+
     /// The squared cutoff of the `f32` candidate test: `cutoff` widened by more than
     /// the rounding error of an `f32` separation in this box. Positions lie in
     /// `[0, L)` and shifts are `0` or `±L`, so each of the three roundings (two

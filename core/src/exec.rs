@@ -43,6 +43,12 @@ pub trait PairPass: Sync {
         emit: F,
     );
 
+    /// A range of cells in `cells` whose pairs (as first cell) have both slots in
+    /// the slots of `cells`; an empty range is always correct.
+    fn interior(&self, cells: Range<usize>) -> Range<usize> {
+        cells.start..cells.start
+    }
+
     /// Add the first particle's share of `v` to its accumulator.
     fn add_first(acc: &mut Self::Acc, v: Self::Value);
 
@@ -76,10 +82,37 @@ impl Runner for Serial {
 /// computed and that slot's share added, in the pass's order, so each of these
 /// accumulators ends exactly as under [`Serial`]. Disjoint ranges can run on
 /// different threads.
+///
+/// The cells are visited in three consecutive runs, which keeps the pass's order:
+/// the cells before the pass's [`PairPass::interior`] of the cells lying in `slots`,
+/// that interior, whose every share is the range's own and is added untested, and
+/// the cells after it.
 #[inline(always)]
 pub fn run_slots<P: PairPass>(pass: &P, slots: Range<usize>, acc: &mut [P::Acc]) {
+    let nc = pass.cells();
+    let own = first_cell_from(pass, slots.start)..first_cell_past(pass, slots.end);
+    let inner = if own.start < own.end {
+        pass.interior(own)
+    } else {
+        0..0
+    };
+    if inner.start >= inner.end {
+        return run_tested(pass, 0..nc, slots, acc);
+    }
+    run_tested(pass, 0..inner.start, slots.clone(), acc);
     let s0 = slots.start;
-    pass.visit(0..pass.cells(), slots, |a, b, v| {
+    pass.visit(inner.clone(), slots.clone(), |a, b, v| {
+        P::add_first(&mut acc[a - s0], v);
+        P::add_second(&mut acc[b - s0], v);
+    });
+    run_tested(pass, inner.end..nc, slots, acc);
+}
+
+/// [`run_slots`] over the cells `cells`, testing which shares are the range's own.
+#[inline(never)]
+fn run_tested<P: PairPass>(pass: &P, cells: Range<usize>, slots: Range<usize>, acc: &mut [P::Acc]) {
+    let s0 = slots.start;
+    pass.visit(cells, slots, |a, b, v| {
         // One unsigned compare per side: below s0 wraps to a huge index.
         if let Some(x) = acc.get_mut(a.wrapping_sub(s0)) {
             P::add_first(x, v);
@@ -88,4 +121,33 @@ pub fn run_slots<P: PairPass>(pass: &P, slots: Range<usize>, acc: &mut [P::Acc])
             P::add_second(x, v);
         }
     });
+}
+
+/// The first cell whose first slot is at least `slot` (cells are in slot order;
+/// `pass.cells()` if none).
+pub fn first_cell_from<P: PairPass>(pass: &P, slot: usize) -> usize {
+    let (mut lo, mut hi) = (0, pass.cells());
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        if pass.first_slot(mid) < slot {
+            lo = mid + 1;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
+/// The first cell whose slots do not all lie below `end` (`pass.cells()` if none).
+fn first_cell_past<P: PairPass>(pass: &P, end: usize) -> usize {
+    let (mut lo, mut hi) = (0, pass.cells());
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        if pass.first_slot(mid + 1) <= end {
+            lo = mid + 1;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
 }

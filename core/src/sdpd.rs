@@ -86,6 +86,10 @@ impl PairPass for DensityPass<'_> {
         first_slot(self.grid, &self.bins, self.pos.len(), c)
     }
 
+    fn interior(&self, cells: core::ops::Range<usize>) -> core::ops::Range<usize> {
+        self.grid.interior(cells)
+    }
+
     #[inline(always)]
     fn visit<F: FnMut(usize, usize, Real)>(
         &self,
@@ -302,6 +306,10 @@ impl PairPass for ForcePass<'_> {
 
     fn first_slot(&self, c: usize) -> usize {
         first_slot(self.grid, &self.d.bins, self.st.pos.len(), c)
+    }
+
+    fn interior(&self, cells: core::ops::Range<usize>) -> core::ops::Range<usize> {
+        self.grid.interior(cells)
     }
 
     #[inline(always)]

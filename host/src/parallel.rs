@@ -13,7 +13,7 @@
 //! ranges are computed by both threads; nothing is buffered and nothing is applied
 //! serially. The extra work is about one layer of cells per range boundary.
 
-use sdpd::exec::{PairPass, Runner, Serial, run_slots};
+use sdpd::exec::{PairPass, Runner, Serial, first_cell_from, run_slots};
 
 /// Below this many particles per thread a pass runs serially: the threads would
 /// spend more time on their shared boundary than they save.
@@ -41,20 +41,6 @@ impl Threads {
     pub fn count(&self) -> usize {
         self.threads
     }
-}
-
-/// The first cell whose first slot is at least `slot` (cells are in slot order).
-fn first_cell_from<P: PairPass>(pass: &P, slot: usize) -> usize {
-    let (mut lo, mut hi) = (0, pass.cells());
-    while lo < hi {
-        let mid = lo + (hi - lo) / 2;
-        if pass.first_slot(mid) < slot {
-            lo = mid + 1;
-        } else {
-            hi = mid;
-        }
-    }
-    lo
 }
 
 /// Where [`Threads`] cuts the `n` slots of `pass` into `t` ranges: range `k` is
