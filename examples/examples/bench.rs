@@ -14,6 +14,7 @@ use sdpd::scene::Lattice;
 use sdpd::storage::BYTES_PER_PARTICLE;
 use sdpd::{BodyForce, Config};
 use sdpd_cli::parallel::Threads;
+use sdpd_examples::{flag_value, unknown_argument};
 use std::time::Instant;
 
 struct Row {
@@ -37,10 +38,10 @@ fn main() {
     while i < args.len() {
         let value = || args.get(i + 1).cloned().unwrap_or_default();
         match args[i].as_str() {
-            "--steps" => steps = value().parse().expect("--steps N"),
-            "--n" => n = value().parse().expect("--n SITES"),
+            "--steps" => steps = flag_value(&args, i, "a step count"),
+            "--n" => n = flag_value(&args, i, "a number of lattice sites per axis"),
             "--case" => cases.push(value()),
-            "--threads" => threads = value().parse().expect("--threads N"),
+            "--threads" => threads = flag_value(&args, i, "a thread count"),
             "--normals" => {
                 normals = sdpd::noise::NormalMethod::from_name(&value()).unwrap_or_else(|| {
                     eprintln!("--normals: ziggurat, box-muller or uniform");
@@ -52,7 +53,10 @@ fn main() {
                 i += 1;
                 continue;
             }
-            other => panic!("unknown argument {other}"),
+            other => unknown_argument(
+                other,
+                "--steps N, --n SITES, --case KEY, --threads N, --normals NAME, --list",
+            ),
         }
         i += 2;
     }

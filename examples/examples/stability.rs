@@ -310,11 +310,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut i = 0;
     while i < args.len() {
-        let val = |i: usize| -> u64 {
-            args.get(i + 1)
-                .and_then(|v| v.parse().ok())
-                .unwrap_or_else(|| panic!("{} needs a positive integer", args[i]))
-        };
+        let val = |i: usize| -> u64 { sdpd_examples::flag_value(&args, i, "a positive integer") };
         match args[i].as_str() {
             "--steps" => steps = val(i),
             "--steps-3d" => steps3 = val(i),
@@ -327,7 +323,10 @@ fn main() {
                 smoke = true;
                 i -= 1;
             }
-            other => panic!("unknown argument {other}"),
+            other => sdpd_examples::unknown_argument(
+                other,
+                "--steps N, --steps-3d N, --threads N, --write, --smoke",
+            ),
         }
         i += 2;
     }
