@@ -166,7 +166,10 @@ impl CellGrid {
     /// Candidates are tested in two stages: branch-free on the cell-ordered `f32`
     /// copy with the cutoff widened by a bound on its rounding error, then exactly,
     /// on `pos`, for the few that pass. The exact test alone decides, so the pairs
-    /// and their `r_ij` are those of a scan of `pos` alone, bit for bit.
+    /// and their `r_ij` are those of a scan of `pos` alone, bit for bit. The first
+    /// stage tests a segment's candidates for `G` particles of the cell at once
+    /// (into bit masks, [`masks`]); their pairs are then visited particle by
+    /// particle, lowest slot first, the order of one particle at a time.
     #[inline(always)]
     pub fn for_each_pair_in<F: FnMut(usize, usize, usize, usize, Vec3, Real)>(
         &self,
@@ -225,23 +228,75 @@ impl CellGrid {
                 // shift leaves a position unchanged).
                 let shift = Vec3::new(shift[0], shift[1], shift[2]);
                 let shift32 = [shift.x as f32, shift.y as f32, shift.z as f32];
-                for a in c0..c1 {
-                    let i = order[a] as usize;
-                    let pi = pos[i] - shift;
-                    let qi = [
-                        near.x[a] - shift32[0],
-                        near.y[a] - shift32[1],
-                        near.z[a] - shift32[2],
-                    ];
-                    let from = if s == 0 { a + 1 } else { d0 };
-                    scan(qi, near, from..d1, wide2, |b| {
-                        let j = order[b] as usize;
-                        let rij = pi - pos[j];
-                        let r2 = rij.norm_squared();
-                        if r2 < rc2 {
-                            f(a, b, i, j, rij, r2);
+                // Particle `a`'s candidates start at `from` (past `a` in its own cell);
+                // `more`: `from` continues `a`'s scan past its first 2 BLOCK slots (a
+                // segment that long is scanned one particle at a time).
+                let q_at = |k: usize| {
+                    [
+                        near.x[k] - shift32[0],
+                        near.y[k] - shift32[1],
+                        near.z[k] - shift32[2],
+                    ]
+                };
+                let mut a = c0;
+                let mut from = if s == 0 { a + 1 } else { d0 };
+                let mut more = false;
+                while a < c1 {
+                    // (particle slot, first candidate slot, masks), for `group` particles.
+                    let mut items = [(0usize, 0usize, [0u64; 2]); G];
+                    let group;
+                    if !more && a + G <= c1 && d1 - from <= 2 * BLOCK {
+                        let mut q = [[0.0f32; 3]; G];
+                        for g in 0..G {
+                            q[g] = q_at(a + g);
                         }
-                    });
+                        let mut m = masks::<G>(q, near, from..d1, wide2);
+                        if s == 0 {
+                            // Slots a + 1 .. a + g are particle a + g itself and the
+                            // ones before it in the cell.
+                            for g in 1..G {
+                                m[g][0] &= !((1u64 << g) - 1);
+                            }
+                        }
+                        for g in 0..G {
+                            items[g] = (a + g, from, m[g]);
+                        }
+                        group = G;
+                        a += G;
+                        from = if s == 0 { a + 1 } else { d0 };
+                    } else {
+                        let stop = if d1 - from > 2 * BLOCK {
+                            from + 2 * BLOCK
+                        } else {
+                            d1
+                        };
+                        items[0] = (a, from, masks::<1>([q_at(a)], near, from..stop, wide2)[0]);
+                        group = 1;
+                        more = stop < d1;
+                        if more {
+                            from = stop;
+                        } else {
+                            a += 1;
+                            from = if s == 0 { a + 1 } else { d0 };
+                        }
+                    }
+                    for &(pa, base, m) in &items[..group] {
+                        let i = order[pa] as usize;
+                        let pi = pos[i] - shift;
+                        for (w, &mw) in m.iter().enumerate() {
+                            let mut mw = mw;
+                            while mw != 0 {
+                                let b = base + w * BLOCK + mw.trailing_zeros() as usize;
+                                mw &= mw - 1;
+                                let j = order[b] as usize;
+                                let rij = pi - pos[j];
+                                let r2 = rij.norm_squared();
+                                if r2 < rc2 {
+                                    f(pa, b, i, j, rij, r2);
+                                }
+                            }
+                        }
+                    }
                 }
             }
         }
@@ -360,6 +415,11 @@ impl<'s> Bins<'s> {
 /// Candidates tested per block: one bit each in a `u64` mask.
 const BLOCK: usize = 64;
 
+/// Particles of a cell whose candidates are tested together: each candidate's
+/// coordinates are loaded once for both (2 measured best: 3 and 4 run short of
+/// registers).
+const G: usize = 2;
+
 /// `BIT[t] = 1 << t`: the mask bit of lane `t` of a half block, as a table so that
 /// the candidate test builds the mask in SIMD lanes (compare, and, or).
 const BIT: [u32; 32] = {
@@ -372,58 +432,50 @@ const BIT: [u32; 32] = {
     b
 };
 
-/// The candidate mask of up to 32 slots: bit `t` set when slot `t` of `xs`, `ys`,
-/// `zs` lies within `sqrt(wide2)` of `q`. One loop over the coordinate arrays that
-/// compiles to packed subtractions, products, compares and an or-reduction.
+/// The candidate masks of the slots `range` (at most `2 BLOCK`) for `G` particles
+/// at `q`: bit `t` of block `w` set when slot `range.start + 64 w + t` lies within
+/// `sqrt(wide2)` of the particle. One loop over the coordinate arrays per 32 slots,
+/// which compiles to packed subtractions, products, compares and or-reductions
+/// (`BIT` turns a lane's compare into its bit), without a branch per candidate.
 #[inline(always)]
-fn half_mask(q: [f32; 3], xs: &[f32], ys: &[f32], zs: &[f32], wide2: f32) -> u32 {
-    let n = xs.len();
-    let (ys, zs, bit) = (&ys[..n], &zs[..n], &BIT[..n]);
-    let mut m = 0u32;
-    for t in 0..n {
-        let (dx, dy, dz) = (q[0] - xs[t], q[1] - ys[t], q[2] - zs[t]);
-        let r2 = dx * dx + dy * dy + dz * dz;
-        m |= 0u32.wrapping_sub((r2 < wide2) as u32) & bit[t];
-    }
-    m
-}
-
-/// Hand every slot `b` in `range` whose `f32` position lies within `sqrt(wide2)` of
-/// `q` to `hit`, in increasing order. Each block of 64 slots is tested into a bit
-/// mask without branches ([`half_mask`]), then its set bits are visited lowest
-/// first, so a pass rate near 1/6, typical of a cell scan, costs no mispredicted
-/// branch per candidate and a few instructions per hit.
-#[inline(always)]
-fn scan<H: FnMut(usize)>(
-    q: [f32; 3],
+fn masks<const G: usize>(
+    q: [[f32; 3]; G],
     near: Near<'_>,
     range: core::ops::Range<usize>,
     wide2: f32,
-    mut hit: H,
-) {
+) -> [[u64; 2]; G] {
+    let mut out = [[0u64; 2]; G];
     let mut k = range.start;
+    let mut w = 0;
     while k < range.end {
-        let stop = if range.end - k > BLOCK {
-            k + BLOCK
+        let stop = if range.end - k > 32 {
+            k + 32
         } else {
             range.end
         };
-        let mid = if stop - k > 32 { k + 32 } else { stop };
-        let lo = half_mask(q, &near.x[k..mid], &near.y[k..mid], &near.z[k..mid], wide2);
-        let hi = half_mask(
-            q,
-            &near.x[mid..stop],
-            &near.y[mid..stop],
-            &near.z[mid..stop],
-            wide2,
+        let n = stop - k;
+        let (xs, ys, zs, bit) = (
+            &near.x[k..stop],
+            &near.y[k..stop],
+            &near.z[k..stop],
+            &BIT[..n],
         );
-        let mut m = (hi as u64) << 32 | lo as u64;
-        while m != 0 {
-            hit(k + m.trailing_zeros() as usize);
-            m &= m - 1;
+        let mut m = [0u32; G];
+        for t in 0..n {
+            let (x, y, z) = (xs[t], ys[t], zs[t]);
+            for g in 0..G {
+                let (dx, dy, dz) = (q[g][0] - x, q[g][1] - y, q[g][2] - z);
+                let r2 = dx * dx + dy * dy + dz * dz;
+                m[g] |= 0u32.wrapping_sub((r2 < wide2) as u32) & bit[t];
+            }
         }
+        for g in 0..G {
+            out[g][w / 2] |= (m[g] as u64) << (32 * (w % 2));
+        }
+        w += 1;
         k = stop;
     }
+    out
 }
 
 /// Neighbour index along one axis and the shift of its periodic image.
