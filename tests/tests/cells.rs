@@ -192,26 +192,36 @@ fn pairs_at_the_cutoff_are_decided_by_the_exact_test() {
 #[test]
 fn dense_cells_span_several_scan_blocks() {
     // About 60 particles a cell: a scan segment of one to three cells holds from
-    // under 32 to well over 64 candidates, so the candidate test's half blocks,
-    // whole blocks and partial last blocks all occur (a lost or repeated mask bit
-    // shows as a pair count or pair mismatch).
-    let mut seed = 0x2545_f491_4f6c_dd1du64;
-    let mut uniform = move || {
+    // under 32 to well over 128 candidates, so the candidate test's partial and
+    // whole 32-slot chunks, its two-particle groups and its one-particle scans of
+    // long segments in 128-slot pieces all occur (a lost or repeated mask bit shows
+    // as a pair count or pair mismatch).
+    let mut uniform = xorshift(0x2545_f491_4f6c_dd1d);
+    for (dim, n) in [(3u8, 1700usize), (2, 600)] {
+        let len: [Real; 3] = [3.3, 3.2, if dim == 3 { 3.1 } else { 1.0 }];
+        check(dim, len, 1.0, &scatter(dim, len, n, &mut uniform));
+    }
+}
+
+/// A uniform deviate in [0, 1) from a xorshift64 stream seeded with `seed`.
+fn xorshift(mut seed: u64) -> impl FnMut() -> Real {
+    move || {
         seed ^= seed << 13;
         seed ^= seed >> 7;
         seed ^= seed << 17;
         (seed >> 11) as Real / (1u64 << 53) as Real
-    };
-    for (dim, n) in [(3u8, 1700usize), (2, 600)] {
-        let len: [Real; 3] = [3.3, 3.2, if dim == 3 { 3.1 } else { 1.0 }];
-        let pos: Vec<Vec3> = (0..n)
-            .map(|_| {
-                let z = if dim == 3 { uniform() * len[2] } else { 0.0 };
-                Vec3::new(uniform() * len[0], uniform() * len[1], z)
-            })
-            .collect();
-        check(dim, len, 1.0, &pos);
     }
+}
+
+/// `n` positions uniform in the box `len` (z = 0 in 2D).
+fn scatter(dim: u8, len: [Real; 3], n: usize, uniform: &mut impl FnMut() -> Real) -> Vec<Vec3> {
+    (0..n)
+        .map(|_| {
+            let (x, y) = (uniform() * len[0], uniform() * len[1]);
+            let z = if dim == 3 { uniform() * len[2] } else { 0.0 };
+            Vec3::new(x, y, z)
+        })
+        .collect()
 }
 
 /// The cell of each slot after a binning.
@@ -232,13 +242,7 @@ fn interior_is_the_longest_run_of_rows_pairing_only_within_the_range() {
     // within the cutoff: the partner cells of each first cell, as the pair scan
     // finds them, give by brute force the rows (along the last axis) all of whose
     // pairs stay in a range of cells; the interior must be the longest run of them.
-    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-    let mut uniform = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as Real / (1u64 << 53) as Real
-    };
+    let mut uniform = xorshift(0x9e37_79b9_7f4a_7c15);
     for (dim, shape) in [
         (3u8, [6usize, 5, 4]),
         (3, [3, 3, 3]),
@@ -249,12 +253,7 @@ fn interior_is_the_longest_run_of_rows_pairing_only_within_the_range() {
         let grid = CellGrid::new(dim, len, 1.0);
         let (nc, nz) = (grid.cells(), grid.shape()[2]);
         let n = 60 * nc;
-        let pos: Vec<Vec3> = (0..n)
-            .map(|_| {
-                let z = if dim == 3 { uniform() * len[2] } else { 0.0 };
-                Vec3::new(uniform() * len[0], uniform() * len[1], z)
-            })
-            .collect();
+        let pos = scatter(dim, len, n, &mut uniform);
         let mut near = [vec![0.0f32; n], vec![0.0f32; n], vec![0.0f32; n]];
         let mut order = vec![0u32; n];
         let mut start = vec![0u32; nc];
