@@ -322,13 +322,13 @@ impl CellGrid {
         let ok = |r: usize| {
             let (ix, iy) = (r / ny, r % ny);
             ROWS.iter().all(|o| {
-                let jx = (ix as i64 + o[0] as i64).rem_euclid(nx as i64) as usize;
-                let jy = (iy as i64 + o[1] as i64).rem_euclid(ny as i64) as usize;
+                let (jx, _) = wrap(ix, o[0], nx, 0.0);
+                let (jy, _) = wrap(iy, o[1], ny, 0.0);
                 inside(jx * ny + jy)
             })
         };
         let (mut best, mut run) = ((r0, r0), r0);
-        for r in r0..r1.max(r0) {
+        for r in r0..if r1 > r0 { r1 } else { r0 } {
             if !ok(r) {
                 run = r + 1;
             } else if r + 1 - run > best.1 - best.0 {
