@@ -238,8 +238,9 @@ impl CellGrid {
                         near.z[k] - shift32[2],
                     ]
                 };
+                let start_of = |a: usize| if s == 0 { a + 1 } else { d0 };
                 let mut a = c0;
-                let mut from = if s == 0 { a + 1 } else { d0 };
+                let mut from = start_of(a);
                 let mut more = false;
                 while a < c1 {
                     // (particle slot, first candidate slot, masks), for `group` particles.
@@ -263,7 +264,7 @@ impl CellGrid {
                         }
                         group = G;
                         a += G;
-                        from = if s == 0 { a + 1 } else { d0 };
+                        from = start_of(a);
                     } else {
                         let stop = if d1 - from > 2 * BLOCK {
                             from + 2 * BLOCK
@@ -277,7 +278,7 @@ impl CellGrid {
                             from = stop;
                         } else {
                             a += 1;
-                            from = if s == 0 { a + 1 } else { d0 };
+                            from = start_of(a);
                         }
                     }
                     for &(pa, base, m) in &items[..group] {
@@ -328,7 +329,7 @@ impl CellGrid {
             })
         };
         let (mut best, mut run) = ((r0, r0), r0);
-        for r in r0..if r1 > r0 { r1 } else { r0 } {
+        for r in r0..r1 {
             if !ok(r) {
                 run = r + 1;
             } else if r + 1 - run > best.1 - best.0 {

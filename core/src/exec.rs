@@ -91,12 +91,8 @@ impl Runner for Serial {
 pub fn run_slots<P: PairPass>(pass: &P, slots: Range<usize>, acc: &mut [P::Acc]) {
     let nc = pass.cells();
     let own = first_cell_from(pass, slots.start)..first_cell_past(pass, slots.end);
-    let inner = if own.start < own.end {
-        pass.interior(own)
-    } else {
-        0..0
-    };
-    if inner.start >= inner.end {
+    let inner = pass.interior(own);
+    if inner.is_empty() {
         return run_tested(pass, 0..nc, slots, acc);
     }
     run_tested(pass, 0..inner.start, slots.clone(), acc);
@@ -126,27 +122,24 @@ fn run_tested<P: PairPass>(pass: &P, cells: Range<usize>, slots: Range<usize>, a
 /// The first cell whose first slot is at least `slot` (cells are in slot order;
 /// `pass.cells()` if none).
 pub fn first_cell_from<P: PairPass>(pass: &P, slot: usize) -> usize {
-    let (mut lo, mut hi) = (0, pass.cells());
-    while lo < hi {
-        let mid = lo + (hi - lo) / 2;
-        if pass.first_slot(mid) < slot {
-            lo = mid + 1;
-        } else {
-            hi = mid;
-        }
-    }
-    lo
+    first_cell_where(pass, |c| pass.first_slot(c) >= slot)
 }
 
 /// The first cell whose slots do not all lie below `end` (`pass.cells()` if none).
 fn first_cell_past<P: PairPass>(pass: &P, end: usize) -> usize {
+    first_cell_where(pass, |c| pass.first_slot(c + 1) > end)
+}
+
+/// The first cell for which `past` holds (`pass.cells()` if none), by bisection:
+/// `past` is false and then true along the cells, as slots grow with them.
+fn first_cell_where<P: PairPass>(pass: &P, past: impl Fn(usize) -> bool) -> usize {
     let (mut lo, mut hi) = (0, pass.cells());
     while lo < hi {
         let mid = lo + (hi - lo) / 2;
-        if pass.first_slot(mid + 1) <= end {
-            lo = mid + 1;
-        } else {
+        if past(mid) {
             hi = mid;
+        } else {
+            lo = mid + 1;
         }
     }
     lo
