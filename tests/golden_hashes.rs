@@ -13,9 +13,9 @@ pub const GOLDEN_STEPS: u64 = 10;
 
 /// Expected `sim.state_hash()` after [`GOLDEN_STEPS`] steps, by backend name.
 pub const GOLDEN_HASHES: [(&str, u64); 3] = [
-    ("f64", 0x7dda4d62a32c8be7),
-    ("f32", 0x9090bcad5d32a8f2),
-    ("micromath", 0x542e27ec6062fbf1),
+    ("f64", 0x8d83aa8b6736138f),
+    ("f32", 0x37f31eca97638232),
+    ("micromath", 0x439d3fd693f6f366),
 ];
 
 /// The backend the linked `sdpd` was built with: `f64` (libm), `f32` (libm) or

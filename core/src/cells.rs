@@ -72,6 +72,14 @@ impl CellGrid {
         self.n[0] * self.n[1] * self.n[2]
     }
 
+    /// Number of layers of cells along the first axis. The cells of layer `x` are
+    /// the consecutive indices `x m..(x + 1) m` with `m = cells() / layers()`, and the
+    /// half stencil of a cell reaches only its own layer and the next one (the first
+    /// layer after the last).
+    pub fn layers(&self) -> usize {
+        self.n[0]
+    }
+
     /// Box lengths.
     pub fn box_len(&self) -> [Real; 3] {
         self.len
@@ -144,24 +152,16 @@ impl CellGrid {
         cutoff: Real,
         mut f: F,
     ) {
-        let all = 0..pos.len();
-        self.for_each_pair_in(
-            0..self.cells(),
-            all,
-            pos,
-            bins,
-            cutoff,
-            |_, _, i, j, r, r2| f(i, j, r, r2),
-        )
+        self.for_each_pair_in(0..self.cells(), pos, bins, cutoff, |_, _, i, j, r, r2| {
+            f(i, j, r, r2)
+        })
     }
 
     /// [`CellGrid::for_each_pair`] for the pairs whose first cell (the one the half
     /// stencil starts from) lies in `cells`, in the same order, as
     /// `f(a, b, i, j, r_ij, r^2)` with the slots `a`, `b` of particles `i`, `j`.
     /// Visiting consecutive ranges one after the other visits exactly the pairs of
-    /// the whole grid, in the whole grid's order. Pairs of two cells neither of whose
-    /// slots meets `touch` are skipped: every pair with a slot in `touch` is visited
-    /// (and some without).
+    /// the whole grid, in the whole grid's order.
     ///
     /// Candidates are tested in two stages: branch-free on the cell-ordered `f32`
     /// copy with the cutoff widened by a bound on its rounding error, then exactly,
@@ -174,7 +174,6 @@ impl CellGrid {
     pub fn for_each_pair_in<F: FnMut(usize, usize, usize, usize, Vec3, Real)>(
         &self,
         cells: core::ops::Range<usize>,
-        touch: core::ops::Range<usize>,
         pos: &[Vec3],
         bins: Bins<'_>,
         cutoff: Real,
@@ -187,7 +186,6 @@ impl CellGrid {
         let wide2 = self.widened2(cutoff);
         let stencil: &[[i32; 3]] = if self.dim == 3 { &STENCIL3 } else { &STENCIL2 };
         let end = |c: usize| if c + 1 < nc { start[c + 1] } else { n } as usize;
-        let meets = |lo: usize, hi: usize| lo < touch.end && touch.start < hi && lo < hi;
         let [nx, ny, nz] = self.n;
         let last = if cells.end < nc { cells.end } else { nc };
         for c in cells.start..last {
@@ -196,7 +194,6 @@ impl CellGrid {
             if c0 == c1 {
                 continue;
             }
-            let own = meets(c0, c1);
             // Segment 0 is the cell itself (each unordered pair once: slots after
             // `a`), then the half stencil, each neighbour cell joined to the segment
             // before it when its slots follow on under the same shift (a row of cells
@@ -221,7 +218,7 @@ impl CellGrid {
             }
             // One loop over the segments, so `f` is inlined at one site.
             for (s, &(d0, d1, shift)) in segs[..count].iter().enumerate() {
-                if !(own || meets(d0, d1)) {
+                if d0 == d1 {
                     continue;
                 }
                 // Periodic image of the neighbour cell as seen from cell c (a zero
@@ -301,42 +298,6 @@ impl CellGrid {
                 }
             }
         }
-    }
-
-    /// The longest run of cells in `cells` whose pairs (as the first cell of the half
-    /// stencil) all have their second cell in `cells` too: whole rows of cells along
-    /// the last axis, each of whose neighbour rows lies in `cells` (empty if none).
-    /// A pass over a range of slots can add these pairs' shares without asking
-    /// whether each slot is its own ([`crate::exec::run_slots`]).
-    pub fn interior(&self, cells: core::ops::Range<usize>) -> core::ops::Range<usize> {
-        let [nx, ny, nz] = self.n;
-        let end = if cells.end < self.cells() {
-            cells.end
-        } else {
-            self.cells()
-        };
-        // Rows wholly inside `cells`.
-        let (r0, r1) = (cells.start.div_ceil(nz), end / nz);
-        let inside = |r: usize| r >= r0 && r < r1;
-        // Neighbour rows of row (ix, iy): the half stencil's (x, y) offsets.
-        const ROWS: [[i32; 2]; 4] = [[0, 1], [1, -1], [1, 0], [1, 1]];
-        let ok = |r: usize| {
-            let (ix, iy) = (r / ny, r % ny);
-            ROWS.iter().all(|o| {
-                let (jx, _) = wrap(ix, o[0], nx, 0.0);
-                let (jy, _) = wrap(iy, o[1], ny, 0.0);
-                inside(jx * ny + jy)
-            })
-        };
-        let (mut best, mut run) = ((r0, r0), r0);
-        for r in r0..r1 {
-            if !ok(r) {
-                run = r + 1;
-            } else if r + 1 - run > best.1 - best.0 {
-                best = (run, r + 1);
-            }
-        }
-        best.0 * nz..best.1 * nz
     }
 
     /// The squared cutoff of the `f32` candidate test: `cutoff` widened by more than

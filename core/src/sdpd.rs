@@ -86,27 +86,18 @@ impl PairPass for DensityPass<'_> {
         first_slot(self.grid, &self.bins, self.pos.len(), c)
     }
 
-    fn interior(&self, cells: core::ops::Range<usize>) -> core::ops::Range<usize> {
-        self.grid.interior(cells)
+    fn layers(&self) -> usize {
+        self.grid.layers()
     }
 
     #[inline(always)]
-    fn visit<F: FnMut(usize, usize, Real)>(
-        &self,
-        cells: core::ops::Range<usize>,
-        touch: core::ops::Range<usize>,
-        mut emit: F,
-    ) {
+    fn visit<F: FnMut(usize, usize, Real)>(&self, cells: core::ops::Range<usize>, mut emit: F) {
         let k = self.p.kernel();
         let support = k.support();
-        self.grid.for_each_pair_in(
-            cells,
-            touch,
-            self.pos,
-            self.bins,
-            support,
-            |a, b, _, _, _, r2| emit(a, b, k.w(math::sqrt(r2))),
-        );
+        self.grid
+            .for_each_pair_in(cells, self.pos, self.bins, support, |a, b, _, _, _, r2| {
+                emit(a, b, k.w(math::sqrt(r2)))
+            });
     }
 
     #[inline(always)]
@@ -308,28 +299,16 @@ impl PairPass for ForcePass<'_> {
         first_slot(self.grid, &self.d.bins, self.st.pos.len(), c)
     }
 
-    fn interior(&self, cells: core::ops::Range<usize>) -> core::ops::Range<usize> {
-        self.grid.interior(cells)
+    fn layers(&self) -> usize {
+        self.grid.layers()
     }
 
     #[inline(always)]
-    fn visit<F: FnMut(usize, usize, Vec3)>(
-        &self,
-        cells: core::ops::Range<usize>,
-        touch: core::ops::Range<usize>,
-        mut emit: F,
-    ) {
+    fn visit<F: FnMut(usize, usize, Vec3)>(&self, cells: core::ops::Range<usize>, mut emit: F) {
         let s = &self;
-        pair_forces_in(
-            s.p,
-            s.grid,
-            s.st,
-            s.d,
-            s.step,
-            cells,
-            touch,
-            |a, b, _, _, _, f| emit(a, b, *f),
-        );
+        pair_forces_in(s.p, s.grid, s.st, s.d, s.step, cells, |a, b, _, _, _, f| {
+            emit(a, b, *f)
+        });
     }
 
     #[inline(always)]
@@ -353,21 +332,12 @@ pub(crate) fn pair_forces<S: FnMut(usize, usize, &Vec3, &Vec3)>(
     step: u64,
     mut sink: S,
 ) {
-    let all = 0..st.pos.len();
-    pair_forces_in(
-        p,
-        grid,
-        st,
-        d,
-        step,
-        0..grid.cells(),
-        all,
-        |_, _, i, j, r, f| sink(i, j, r, f),
-    )
+    pair_forces_in(p, grid, st, d, step, 0..grid.cells(), |_, _, i, j, r, f| {
+        sink(i, j, r, f)
+    })
 }
 
-/// [`pair_forces`] for the pairs whose first cell is in `cells` (and, of those,
-/// at least those with a slot in `touch`), as `sink(a, b, i, j, r_ij, f_ij)` with
+/// [`pair_forces`] for the pairs whose first cell is in `cells`, as `sink(a, b, i, j, r_ij, f_ij)` with
 /// the slots `a`, `b` of `i`, `j`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
@@ -378,29 +348,22 @@ fn pair_forces_in<S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3)>(
     d: Dens<'_>,
     step: u64,
     c: core::ops::Range<usize>,
-    t: core::ops::Range<usize>,
     sink: S,
 ) {
     let noise = p.config().kt > 0.0;
     match (p.config().noise, noise) {
         (NoiseVariant::Paper | NoiseVariant::Full, false) => {
-            pairs::<MORRIS, false, S>(p, grid, st, d, step, c, t, sink)
+            pairs::<MORRIS, false, S>(p, grid, st, d, step, c, sink)
         }
         (NoiseVariant::Paper | NoiseVariant::Full, true) => {
-            pairs::<MORRIS, true, S>(p, grid, st, d, step, c, t, sink)
+            pairs::<MORRIS, true, S>(p, grid, st, d, step, c, sink)
         }
         (NoiseVariant::EspanolRevenga, false) => {
-            pairs::<ER, false, S>(p, grid, st, d, step, c, t, sink)
+            pairs::<ER, false, S>(p, grid, st, d, step, c, sink)
         }
-        (NoiseVariant::EspanolRevenga, true) => {
-            pairs::<ER, true, S>(p, grid, st, d, step, c, t, sink)
-        }
-        (NoiseVariant::Central, false) => {
-            pairs::<CENTRAL, false, S>(p, grid, st, d, step, c, t, sink)
-        }
-        (NoiseVariant::Central, true) => {
-            pairs::<CENTRAL, true, S>(p, grid, st, d, step, c, t, sink)
-        }
+        (NoiseVariant::EspanolRevenga, true) => pairs::<ER, true, S>(p, grid, st, d, step, c, sink),
+        (NoiseVariant::Central, false) => pairs::<CENTRAL, false, S>(p, grid, st, d, step, c, sink),
+        (NoiseVariant::Central, true) => pairs::<CENTRAL, true, S>(p, grid, st, d, step, c, sink),
     }
 }
 
@@ -417,7 +380,6 @@ fn pairs<
     d: Dens<'_>,
     step: u64,
     cells: core::ops::Range<usize>,
-    touch: core::ops::Range<usize>,
     mut sink: S,
 ) {
     let cfg = p.config();
@@ -434,53 +396,46 @@ fn pairs<
     let normals = cfg.normals;
     let (pterm, inv_d) = (d.pterm, d.inv_d);
     let support = k.support();
-    grid.for_each_pair_in(
-        cells,
-        touch,
-        st.pos,
-        d.bins,
-        support,
-        |sa, sb, i, j, rij, r2| {
-            let r = math::sqrt(r2);
-            let fk = k.f(r);
-            // 1/r^2 for the projections on e = r_ij/r: e (e.v) = r_ij (r_ij.v)/r^2
-            // (no projection for coincident particles).
-            let inv_r2 = if r2 > 0.0 { 1.0 / r2 } else { 0.0 };
-            let vij = st.vel[i] - st.vel[j];
-            let mut fij = rij * ((pterm[sa] + pterm[sb]) * fk);
-            // The friction coefficient is `gamma = c F`, `c` from the densities.
-            let c = match FRICTION {
-                MORRIS => {
-                    let c = eta * (inv_d[sa] * inv_d[sa] + inv_d[sb] * inv_d[sb]);
-                    fij -= vij * (c * fk);
-                    c
-                }
-                ER => {
-                    let c = er_a * inv_d[sa] * inv_d[sb];
-                    fij -= (vij + rij * (rij.dot(&vij) * inv_r2)) * (c * fk);
-                    c
-                }
-                _ => {
-                    let c = central_b * (inv_d[sa] * inv_d[sa] + inv_d[sb] * inv_d[sb]);
-                    fij -= rij * (c * fk * rij.dot(&vij) * inv_r2);
-                    c
-                }
-            };
-            if NOISE {
-                let (a, b) = (st.id[i], st.id[j]);
-                let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-                let mut s = key.stream(lo, hi, normals);
-                let x = shape.sample_along(&mut s, &rij, r, inv_r2);
-                // sqrt(2 kT gamma / dt) = sqrt(2 kT c / dt) sqrt(F): the root of `c`
-                // does not wait for `r`, and Lucy's sqrt(F) needs none. +X on the
-                // lower id: which one that is is a coin flip in cell order, so the
-                // sign is set without a branch.
-                let amp = math::sqrt(two_kt_dt * c) * k.sqrt_f(r);
-                fij += x * math::negate_if(amp, b < a);
+    grid.for_each_pair_in(cells, st.pos, d.bins, support, |sa, sb, i, j, rij, r2| {
+        let r = math::sqrt(r2);
+        let fk = k.f(r);
+        // 1/r^2 for the projections on e = r_ij/r: e (e.v) = r_ij (r_ij.v)/r^2
+        // (no projection for coincident particles).
+        let inv_r2 = if r2 > 0.0 { 1.0 / r2 } else { 0.0 };
+        let vij = st.vel[i] - st.vel[j];
+        let mut fij = rij * ((pterm[sa] + pterm[sb]) * fk);
+        // The friction coefficient is `gamma = c F`, `c` from the densities.
+        let c = match FRICTION {
+            MORRIS => {
+                let c = eta * (inv_d[sa] * inv_d[sa] + inv_d[sb] * inv_d[sb]);
+                fij -= vij * (c * fk);
+                c
             }
-            sink(sa, sb, i, j, &rij, &fij);
-        },
-    );
+            ER => {
+                let c = er_a * inv_d[sa] * inv_d[sb];
+                fij -= (vij + rij * (rij.dot(&vij) * inv_r2)) * (c * fk);
+                c
+            }
+            _ => {
+                let c = central_b * (inv_d[sa] * inv_d[sa] + inv_d[sb] * inv_d[sb]);
+                fij -= rij * (c * fk * rij.dot(&vij) * inv_r2);
+                c
+            }
+        };
+        if NOISE {
+            let (a, b) = (st.id[i], st.id[j]);
+            let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+            let mut s = key.stream(lo, hi, normals);
+            let x = shape.sample_along(&mut s, &rij, r, inv_r2);
+            // sqrt(2 kT gamma / dt) = sqrt(2 kT c / dt) sqrt(F): the root of `c`
+            // does not wait for `r`, and Lucy's sqrt(F) needs none. +X on the
+            // lower id: which one that is is a coin flip in cell order, so the
+            // sign is set without a branch.
+            let amp = math::sqrt(two_kt_dt * c) * k.sqrt_f(r);
+            fij += x * math::negate_if(amp, b < a);
+        }
+        sink(sa, sb, i, j, &rij, &fij);
+    });
 }
 
 fn bonds(p: &Params, st: State<'_>, force: &mut [Vec3], step: u64) -> Result<(), StepError> {

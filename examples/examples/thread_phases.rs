@@ -1,8 +1,6 @@
 //! Where the step's time goes, on the 44^3 benchmark fluid (f64, noise on; `--kt 0`
 //! for none): the density and force passes and the rest of the step under the serial
-//! runner; the two passes under `exec::run_slots` over one range and over two ranges
-//! run one after the other (the extra is the work the two threads share at their
-//! boundaries), and under `Threads::new(2)`, with the whole step.
+//! runner, and the two passes under `Threads::new(2)`, with the whole step.
 //!
 //! ```text
 //! cargo run --release -p sdpd-examples --example thread_phases [-- --kt 0]
@@ -23,20 +21,6 @@ impl<R: Runner> Runner for Timed<R> {
         self.1 += dt;
         if std::mem::size_of::<P::Value>() == std::mem::size_of::<sdpd::Real>() {
             self.2 += dt;
-        }
-    }
-}
-/// `run_slots` over the `.0` ranges `Threads::new(.0)` would use, one after another.
-struct Halves(usize);
-impl Runner for Halves {
-    fn run<P: PairPass>(&mut self, pass: &P, acc: &mut [P::Acc]) {
-        let t = self.0;
-        let cuts = sdpd_cli::parallel::cuts(pass, acc.len(), t);
-        let mut rest = acc;
-        for k in 0..t {
-            let (part, tail) = rest.split_at_mut(cuts[k + 1] - cuts[k]);
-            sdpd::exec::run_slots(pass, cuts[k]..cuts[k + 1], part);
-            rest = tail;
         }
     }
 }
@@ -71,11 +55,6 @@ fn main() {
                 ms(r.1 - r.2),
                 ms(step - r.1)
             );
-            for h in [1, 2] {
-                let mut r = Timed(Halves(h), 0.0, 0.0);
-                sim.run_with(steps, &mut r).unwrap();
-                print!("  {h} range(s) {:.1}", ms(r.1));
-            }
             let mut r = Timed(sdpd_cli::parallel::Threads::new(2), 0.0, 0.0);
             let t = Instant::now();
             sim.run_with(steps, &mut r).unwrap();

@@ -1,26 +1,27 @@
 //! A multi-threaded runner of the core's pair passes that leaves the trajectory
 //! unchanged: bit-identical to the serial step for any number of threads.
 //!
-//! The core delivers each pair's value to the accumulators of its two particles,
-//! addressed by slot (cell order), and what fixes the floating-point sums is the
-//! order in which each slot receives its shares ([`sdpd::exec`]). [`Threads`] cuts
-//! the slots into `threads` ranges at cell boundaries, balanced by particle count,
-//! and each thread (the calling thread is one) walks the whole pass in its order,
-//! skipping cell pairs that do not meet its range, and adds the shares of its own
-//! slots into its own part of the accumulators ([`sdpd::exec::run_slots`]). So each
-//! slot's sum is formed by one thread, in the serial order, and the thread count
-//! changes who computes a pair, never the order of any addition. Pairs across two
-//! ranges are computed by both threads; nothing is buffered and nothing is applied
-//! serially. The extra work is about one layer of cells per range boundary.
+//! The core fixes the order in which each slot (cell order) receives its pairs'
+//! shares by the cells alone: layers along the first axis, cut into slabs of two or
+//! three layers ([`sdpd::exec`]). [`Threads`] gives each thread a group of
+//! consecutive slabs, the groups balanced by particle count, and each thread runs
+//! its group with [`sdpd::exec::run_group`]: the top layers of its slabs first, which
+//! add shares to the lowest layer of the next group too, then the other layers from
+//! the top down, its own lowest layer last. The lowest layer of each group is lent to
+//! the thread before it until that thread has visited its top layers, and comes
+//! back over a channel. Every pair is computed once, by one thread; nothing is
+//! buffered and nothing is applied serially.
 
-use sdpd::exec::{PairPass, Runner, Serial, first_cell_from, run_slots};
+use sdpd::exec::{Handoff, PairPass, Part, Runner, Serial, Slabs, run_group};
+use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 
 /// Below this many particles per thread a pass runs serially: the threads would
-/// spend more time on their shared boundary than they save.
+/// cost more than they save.
 const MIN_SLOTS_PER_THREAD: usize = 256;
 
 /// Runs pair passes on `threads` threads: the calling thread and `threads - 1`
-/// workers (1: all on the calling thread, as the serial step).
+/// workers (1: all on the calling thread, as the serial step). A pass uses at most
+/// one thread per slab.
 #[derive(Clone, Copy, Debug)]
 pub struct Threads {
     threads: usize,
@@ -43,41 +44,98 @@ impl Threads {
     }
 }
 
-/// Where [`Threads`] cuts the `n` slots of `pass` into `t` ranges: range `k` is
-/// `cuts[k]..cuts[k + 1]`, the slots of the cells from the first one whose first slot
-/// is at or after `k n / t` (`t + 1` entries, from 0 to `n`).
+/// Where [`Threads`] cuts the slabs of `pass` (with `n` slots) into `t` groups (at
+/// most one per slab): group `g` is the slabs `cuts[g]..cuts[g + 1]`, cut at the
+/// slab boundary nearest to `g n / t` slots, each group at least one slab.
 pub fn cuts<P: PairPass>(pass: &P, n: usize, t: usize) -> Vec<usize> {
-    let mut cuts: Vec<usize> = (0..t)
-        .map(|k| pass.first_slot(first_cell_from(pass, k * n / t)))
-        .collect();
-    cuts[0] = 0;
-    cuts.push(n);
+    let slabs = Slabs::of(pass);
+    let s = slabs.count();
+    let t = t.clamp(1, s);
+    let slot = |k: usize| pass.first_slot(slabs.first_cell(k));
+    let mut cuts = vec![0];
+    for g in 1..t {
+        let target = g * n / t;
+        let mut k = (0..s).find(|&k| slot(k) >= target).unwrap_or(s);
+        if k > 0 && target - slot(k - 1) < slot(k).saturating_sub(target) {
+            k -= 1;
+        }
+        let lo = cuts[g - 1] + 1;
+        cuts.push(k.clamp(lo, s - (t - g)));
+    }
+    cuts.push(s);
     cuts
+}
+
+/// The handoff of one thread's group: it sends the next group's lowest layer on
+/// and receives its own from the thread before.
+struct Relay<'a, A> {
+    give: SyncSender<Part<'a, A>>,
+    take: Receiver<Part<'a, A>>,
+}
+
+impl<'a, A> Handoff<'a, A> for Relay<'a, A> {
+    fn give(&mut self, part: Part<'a, A>) {
+        // The receiver lives until its thread has taken the part.
+        self.give
+            .send(part)
+            .expect("the next group's thread is running");
+    }
+
+    fn take(&mut self) -> Part<'a, A> {
+        self.take
+            .recv()
+            .expect("the thread before hands the lowest layer on")
+    }
 }
 
 impl Runner for Threads {
     fn run<P: PairPass>(&mut self, pass: &P, acc: &mut [P::Acc]) {
         let n = acc.len();
-        let t = self.threads.min(n / MIN_SLOTS_PER_THREAD).min(pass.cells());
-        if t <= 1 {
+        let slabs = Slabs::of(pass);
+        let t = self
+            .threads
+            .min(n / MIN_SLOTS_PER_THREAD)
+            .min(slabs.count());
+        if t <= 1 || pass.layers() < 3 {
             return Serial.run(pass, acc);
         }
         let cuts = cuts(pass, n, t);
-        let mut parts = Vec::with_capacity(t);
-        let mut rest = acc;
-        for k in 0..t {
-            let (part, tail) = rest.split_at_mut(cuts[k + 1] - cuts[k]);
-            parts.push((cuts[k]..cuts[k + 1], part));
-            rest = tail;
+        // Each group's slots: its lowest layer, then the rest.
+        let mut lowest = Vec::with_capacity(t);
+        let mut rest = Vec::with_capacity(t);
+        let mut tail = acc;
+        let mut at = 0;
+        for g in 0..t {
+            let h = pass.first_slot(slabs.past_lowest(cuts[g]));
+            let end = pass.first_slot(slabs.first_cell(cuts[g + 1]));
+            let (low, more) = tail.split_at_mut(h - at);
+            let (own, more) = more.split_at_mut(end - h);
+            lowest.push(Some(Part::new(at, low)));
+            rest.push(Part::new(h, own));
+            tail = more;
+            at = end;
         }
-        // The first range on the calling thread, the others on workers.
-        let mut parts = parts.into_iter();
-        let (slots, part) = parts.next().expect("t >= 2 ranges");
+        // Channel g carries group g's lowest layer from thread g - 1 to thread g.
+        let (mut senders, mut receivers): (Vec<_>, Vec<_>) =
+            (0..t).map(|_| sync_channel::<Part<'_, P::Acc>>(1)).unzip();
+        senders.rotate_left(1);
+        let mut jobs = Vec::with_capacity(t);
+        for (g, own) in rest.into_iter().enumerate() {
+            let next = lowest[(g + 1) % t].take().expect("each lowest layer once");
+            let relay = Relay {
+                give: senders.remove(0),
+                take: receivers.remove(0),
+            };
+            jobs.push((cuts[g]..cuts[g + 1], own, next, relay));
+        }
+        let slabs = &slabs;
         std::thread::scope(|s| {
-            for (slots, part) in parts {
-                s.spawn(move || run_slots(pass, slots, part));
+            let mut jobs = jobs.into_iter();
+            let (group, own, next, mut relay) = jobs.next().expect("t >= 2 groups");
+            for (group, own, next, mut relay) in jobs {
+                s.spawn(move || run_group(pass, slabs, group, own, next, &mut relay));
             }
-            run_slots(pass, slots, part);
+            run_group(pass, slabs, group, own, next, &mut relay);
         });
     }
 }

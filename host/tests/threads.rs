@@ -39,9 +39,8 @@ struct Reversed;
 
 impl Runner for Reversed {
     fn run<P: PairPass>(&mut self, pass: &P, acc: &mut [P::Acc]) {
-        let all = 0..acc.len();
         for c in (0..pass.cells()).rev() {
-            pass.visit(c..c + 1, all.clone(), |a, b, v| {
+            pass.visit(c..c + 1, |a, b, v| {
                 P::add_first(&mut acc[a], v);
                 P::add_second(&mut acc[b], v);
             });
@@ -181,4 +180,139 @@ fn a_crowded_last_cell_in_storage_with_spare_cell_slots() {
         let threaded = run(&mut |sim| sim.step_with(&mut Threads::new(t)));
         assert_eq!(threaded, serial, "{t} threads");
     }
+}
+
+/// A pass over `layers` layers of `per` cells of `k` slots each, whose values name
+/// their pair and whose accumulators remember the order of their shares: each
+/// particle pairs with the next one in its cell and with the same place one layer on
+/// (cyclically), so every layer's pairs reach its own layer and the next.
+struct Recorded {
+    layers: usize,
+    per: usize,
+    k: usize,
+}
+
+impl Recorded {
+    /// The pairs of first cell `c`, in visiting order.
+    fn pairs(&self, c: usize) -> Vec<(usize, usize)> {
+        let cells = self.layers * self.per;
+        let mut out = Vec::new();
+        for a in c * self.k..(c + 1) * self.k {
+            if a + 1 < (c + 1) * self.k {
+                out.push((a, a + 1));
+            }
+            out.push((a, (a + self.per * self.k) % (cells * self.k)));
+        }
+        out
+    }
+
+    /// A share, mixed into an accumulator so that another order gives another value.
+    fn mix(acc: &mut u64, v: u64) {
+        *acc = (acc.rotate_left(7) ^ v).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    }
+}
+
+impl PairPass for Recorded {
+    type Value = u64;
+    type Acc = u64;
+    fn cells(&self) -> usize {
+        self.layers * self.per
+    }
+    fn layers(&self) -> usize {
+        self.layers
+    }
+    fn first_slot(&self, c: usize) -> usize {
+        c * self.k
+    }
+    fn visit<F: FnMut(usize, usize, u64)>(&self, cells: std::ops::Range<usize>, mut emit: F) {
+        for c in cells {
+            for (a, b) in self.pairs(c) {
+                emit(a, b, (a as u64) << 32 | b as u64);
+            }
+        }
+    }
+    fn add_first(acc: &mut u64, v: u64) {
+        Recorded::mix(acc, v);
+    }
+    fn add_second(acc: &mut u64, v: u64) {
+        Recorded::mix(acc, !v);
+    }
+}
+
+#[test]
+fn each_slot_receives_its_shares_in_the_order_the_slabs_fix() {
+    // The order of sdpd::exec, computed here from its rule: a slot in the lowest
+    // layer of its slab gets the pairs of the layer below first, any other slot the
+    // pairs of its own layer first; the serial runner and 2 to 6 threads keep it.
+    for layers in [1, 2, 3, 4, 5, 7, 12] {
+        let pass = Recorded {
+            layers,
+            per: 3,
+            k: 200,
+        };
+        let n = pass.cells() * pass.k;
+        let slabs = sdpd::exec::Slabs::of(&pass);
+        assert_eq!(slabs.count(), if layers >= 4 { layers / 2 } else { 1 });
+        let lowest: Vec<bool> = (0..layers)
+            .map(|x| (0..slabs.count()).any(|k| slabs.layers_of(k).start == x))
+            .collect();
+        // Each slot's shares, tagged (layer of the first cell, order of the visit).
+        let mut shares: Vec<Vec<(usize, usize, u64, bool)>> = vec![Vec::new(); n];
+        let mut seq = 0;
+        for c in 0..pass.cells() {
+            for (a, b) in pass.pairs(c) {
+                let v = (a as u64) << 32 | b as u64;
+                shares[a].push((c / pass.per, seq, v, true));
+                shares[b].push((c / pass.per, seq, v, false));
+                seq += 1;
+            }
+        }
+        let mut expected = vec![0u64; n];
+        for (s, list) in shares.iter_mut().enumerate() {
+            let x = s / (pass.per * pass.k);
+            let below = (x + layers - 1) % layers;
+            let first = if lowest[x] { below } else { x };
+            list.sort_by_key(|&(l, q, _, _)| (l != first, q));
+            for &(_, _, v, is_first) in list.iter() {
+                Recorded::mix(&mut expected[s], if is_first { v } else { !v });
+            }
+        }
+        let mut got = vec![0u64; n];
+        sdpd::exec::Serial.run(&pass, &mut got);
+        assert!(got == expected, "{layers} layers: the serial order");
+        for t in 2..=6 {
+            let mut got = vec![0u64; n];
+            Threads::new(t).run(&pass, &mut got);
+            assert!(got == expected, "{layers} layers, {t} threads");
+        }
+    }
+}
+
+#[test]
+fn the_threaded_runs_above_cut_the_slabs_into_groups() {
+    // The presets of the bit-identity tests above have slabs enough for two groups
+    // and more (else those tests would compare the serial step with itself).
+    struct Groups(Vec<usize>);
+    impl Runner for Groups {
+        fn run<P: PairPass>(&mut self, pass: &P, acc: &mut [P::Acc]) {
+            let slabs = sdpd::exec::Slabs::of(pass).count();
+            self.0
+                .push(sdpd_cli::parallel::cuts(pass, acc.len(), 5).len() - 1);
+            assert!(slabs >= *self.0.last().expect("pushed"));
+            sdpd::exec::Serial.run(pass, acc);
+        }
+    }
+    let mut multi = 0;
+    for p in PRESETS
+        .iter()
+        .filter(|p| p.sizes().expect("sizes").particles <= 3000)
+    {
+        let mut g = Groups(Vec::new());
+        run_by(p.name, 1, &mut g);
+        multi += usize::from(g.0.iter().all(|&k| k >= 2));
+    }
+    assert!(multi >= 3, "{multi} presets run on two groups or more");
+    let mut g = Groups(Vec::new());
+    run_by("rpf-solvent", 1, &mut g);
+    assert!(g.0.iter().all(|&k| k >= 4), "{:?}", g.0);
 }

@@ -237,11 +237,12 @@ fn slot_cells(start: &[u32], n: usize) -> Vec<usize> {
 }
 
 #[test]
-fn interior_is_the_longest_run_of_rows_pairing_only_within_the_range() {
+fn a_pair_reaches_only_its_first_cells_layer_and_the_next() {
     // Dense random particles, so that every pair of neighbouring cells has pairs
-    // within the cutoff: the partner cells of each first cell, as the pair scan
-    // finds them, give by brute force the rows (along the last axis) all of whose
-    // pairs stay in a range of cells; the interior must be the longest run of them.
+    // within the cutoff: the second cell of every pair the scan finds lies in the
+    // first cell's layer along x or the next one (the first after the last), which
+    // is what fixes the order of the additions (sdpd::exec), and every such layer
+    // pair occurs.
     let mut uniform = xorshift(0x9e37_79b9_7f4a_7c15);
     for (dim, shape) in [
         (3u8, [6usize, 5, 4]),
@@ -251,7 +252,11 @@ fn interior_is_the_longest_run_of_rows_pairing_only_within_the_range() {
     ] {
         let len = [shape[0] as Real, shape[1] as Real, shape[2] as Real];
         let grid = CellGrid::new(dim, len, 1.0);
-        let (nc, nz) = (grid.cells(), grid.shape()[2]);
+        let nc = grid.cells();
+        let layers = grid.layers();
+        assert_eq!(layers, shape[0]);
+        assert_eq!(nc % layers, 0);
+        let per = nc / layers;
         let n = 60 * nc;
         let pos = scatter(dim, len, n, &mut uniform);
         let mut near = [vec![0.0f32; n], vec![0.0f32; n], vec![0.0f32; n]];
@@ -259,50 +264,20 @@ fn interior_is_the_longest_run_of_rows_pairing_only_within_the_range() {
         let mut start = vec![0u32; nc];
         grid.bin(&pos, near_mut(&mut near), &mut order, &mut start);
         let cell = slot_cells(&start, n);
-        let mut partners = vec![Vec::new(); nc];
         let bins = bins(&near, &order, &start);
-        grid.for_each_pair_in(0..nc, 0..n, &pos, bins, 1.0, |a, b, _, _, _, _| {
-            partners[cell[a]].push(cell[b]);
-        });
-        let mut cuts: Vec<(usize, usize)> = vec![(0, nc), (0, nc / 2), (nc / 3, nc), (1, nc - 1)];
-        cuts.extend((0..20).map(|k| {
-            let (x, y) = ((k * 7919) % nc, (k * 104_729 + 13) % nc);
-            (x.min(y), x.max(y) + 1)
-        }));
-        for (lo, hi) in cuts {
-            let row_ok = |r: usize| {
-                (r * nz..(r + 1) * nz).all(|c| (lo..hi).contains(&c))
-                    && (r * nz..(r + 1) * nz)
-                        .all(|c| partners[c].iter().all(|d| (lo..hi).contains(d)))
+        let mut seen = vec![[false; 2]; layers];
+        grid.for_each_pair_in(0..nc, &pos, bins, 1.0, |a, b, i, j, _, _| {
+            // The layer of a slot's cell is that of its position.
+            let x = |k: usize, p: usize| {
+                let l = cell[k] / per;
+                assert_eq!(l, (pos[p].x * (layers as Real / len[0])) as usize);
+                l
             };
-            let (mut best, mut run) = ((0, 0), None);
-            for r in 0..nc / nz {
-                match (row_ok(r), run) {
-                    (true, None) => run = Some(r),
-                    (false, Some(_)) => run = None,
-                    _ => {}
-                }
-                if let Some(s) = run
-                    && r + 1 - s > best.1 - best.0
-                {
-                    best = (s, r + 1);
-                }
-            }
-            let got = grid.interior(lo..hi);
-            if best.0 == best.1 {
-                assert!(
-                    got.is_empty(),
-                    "{shape:?} cells {lo}..{hi}: {got:?}, none expected"
-                );
-            } else {
-                assert_eq!(got, best.0 * nz..best.1 * nz, "{shape:?} cells {lo}..{hi}");
-            }
-        }
+            let (la, lb) = (x(a, i), x(b, j));
+            let step = (lb + layers - la) % layers;
+            assert!(step <= 1, "{shape:?}: pair from layer {la} to layer {lb}");
+            seen[la][step] = true;
+        });
+        assert!(seen.iter().all(|s| s[0] && s[1]), "{shape:?}: {seen:?}");
     }
-    // The first half of a 6 x 5 x 4 grid: x layers 0-2, of which the rows of layers
-    // 0 and 1 (whose forward neighbours lie in layers up to 2) are interior.
-    let grid = CellGrid::new(3, [6.0, 5.0, 4.0], 1.0);
-    assert_eq!(grid.interior(0..60), 0..40);
-    // The whole periodic grid is its own interior.
-    assert_eq!(grid.interior(0..120), 0..120);
 }
