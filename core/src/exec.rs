@@ -189,11 +189,17 @@ pub fn run_group<'a, P: PairPass, H: Handoff<'a, P::Acc>>(
         if i == 1 {
             handoff.give(core::mem::replace(&mut other, Part::new(0, &mut [])));
         }
-        if x == slabs.layers_of(first).start && i > 0 {
+        let lowest = x == slabs.layers_of(first).start && i > 0;
+        if lowest {
             other = handoff.take();
         }
-        let (s1, one) = (own.start, &mut *own.acc);
-        let (s2, two) = (other.start, &mut *other.acc);
+        let (mut s1, mut one) = (own.start, &mut *own.acc);
+        let (mut s2, mut two) = (other.start, &mut *other.acc);
+        if lowest {
+            // The first particle of each pair is in the lowest layer: look there first.
+            core::mem::swap(&mut s1, &mut s2);
+            core::mem::swap(&mut one, &mut two);
+        }
         // One unsigned compare per share: below `s1` wraps to a huge index.
         pass.visit(slabs.cells_of(x), |a, b, v| {
             match one.get_mut(a.wrapping_sub(s1)) {
