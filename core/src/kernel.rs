@@ -167,6 +167,26 @@ impl Kernel {
         }
     }
 
+    /// `(F(r), sqrt(F(r)))`, the same numbers as [`Kernel::f`] and [`Kernel::sqrt_f`]
+    /// with one test of the support (what a pair with noise needs).
+    #[inline(always)]
+    pub fn f_and_sqrt_f(&self, r: Real) -> (Real, Real) {
+        match self.kind {
+            KernelKind::Lucy => {
+                let q = r * self.inv_scale;
+                if q >= 1.0 {
+                    return (0.0, 0.0);
+                }
+                let a = 1.0 - q;
+                (self.fnorm * (12.0 * a * a), self.root * a)
+            }
+            _ => {
+                let f = self.f(r);
+                (f, math::sqrt(f))
+            }
+        }
+    }
+
     /// `sqrt(F(r))`, zero outside the support (the pair noise's amplitude goes with
     /// it): for Lucy in closed form, `sqrt(12 sigma / h^(D+2)) (1 - q)`, with no
     /// square root of its own; a square root of [`Kernel::f`] for the others.

@@ -398,7 +398,11 @@ fn pairs<
     let support = k.support();
     grid.for_each_pair_in(cells, st.pos, d.bins, support, |sa, sb, i, j, rij, r2| {
         let r = math::sqrt(r2);
-        let fk = k.f(r);
+        let (fk, sqrt_fk) = if NOISE {
+            k.f_and_sqrt_f(r)
+        } else {
+            (k.f(r), 0.0)
+        };
         // 1/r^2 for the projections on e = r_ij/r: e (e.v) = r_ij (r_ij.v)/r^2
         // (no projection for coincident particles).
         let inv_r2 = if r2 > 0.0 { 1.0 / r2 } else { 0.0 };
@@ -431,7 +435,7 @@ fn pairs<
             // does not wait for `r`, and Lucy's sqrt(F) needs none. +X on the
             // lower id: which one that is is a coin flip in cell order, so the
             // sign is set without a branch.
-            let amp = math::sqrt(two_kt_dt * c) * k.sqrt_f(r);
+            let amp = math::sqrt(two_kt_dt * c) * sqrt_fk;
             fij += x * math::negate_if(amp, b < a);
         }
         sink(sa, sb, i, j, &rij, &fij);

@@ -69,6 +69,13 @@ fn sqrt_f_squares_to_f() {
                 if r > 2.71 {
                     assert_eq!(s, 0.0);
                 }
+                // The pair loop takes both from one call: the same numbers, bit for bit.
+                let (f2, s2) = k.f_and_sqrt_f(r);
+                assert_eq!(
+                    (f2.to_bits(), s2.to_bits()),
+                    (f.to_bits(), s.to_bits()),
+                    "{kind:?} {dim}D r={r}"
+                );
             }
         }
     }
