@@ -153,11 +153,9 @@ impl StepKey {
     /// `XorShiftRng` seeded with `splitmix64(s1)` and `splitmix64(splitmix64(s1))`.
     #[inline(always)]
     pub fn stream(&self, a: u32, b: u32, method: NormalMethod) -> Stream {
-        let x = self.0 ^ (((a as u64) << 32) | b as u64);
-        let (s0, s1) = (splitmix64(x), splitmix64(x ^ SECOND));
         Stream {
             bits: Bits {
-                head: [s0 as u32, (s0 >> 32) as u32, s1 as u32, (s1 >> 32) as u32],
+                head: self.head(a, b),
                 used: 0,
                 tail: None,
             },
@@ -165,6 +163,44 @@ impl StepKey {
             spare: None,
         }
     }
+
+    /// The four head words of the stream of `(a, b)`.
+    #[inline(always)]
+    fn head(&self, a: u32, b: u32) -> [u32; 4] {
+        let x = self.0 ^ (((a as u64) << 32) | b as u64);
+        let (s0, s1) = (splitmix64(x), splitmix64(x ^ SECOND));
+        [s0 as u32, (s0 >> 32) as u32, s1 as u32, (s1 >> 32) as u32]
+    }
+
+    /// `self.stream(a, b, method).normal_vec(dim)`, the same numbers, without
+    /// building the stream in the usual case (ziggurat normals whose head words all
+    /// land in their rectangles).
+    #[inline(always)]
+    pub fn normal_vec(&self, a: u32, b: u32, method: NormalMethod, dim: u8) -> Vec3 {
+        if method == NormalMethod::Ziggurat
+            && let Some(g) = rectangles(&self.head(a, b), dim)
+        {
+            return g;
+        }
+        self.stream_normal_vec(a, b, method, dim)
+    }
+
+    /// [`StepKey::normal_vec`] through the stream.
+    #[cold]
+    #[inline(never)]
+    fn stream_normal_vec(&self, a: u32, b: u32, method: NormalMethod, dim: u8) -> Vec3 {
+        self.stream(a, b, method).normal_vec(dim)
+    }
+}
+
+/// The ziggurat normals of the first `dim` head words if each lands in its
+/// rectangle (one test for all): the numbers one at a time would give.
+#[inline(always)]
+fn rectangles(h: &[u32; 4], dim: u8) -> Option<Vec3> {
+    let (x, ax) = crate::ziggurat::rectangle(h[0]);
+    let (y, ay) = crate::ziggurat::rectangle(h[1]);
+    let (z, az) = crate::ziggurat::rectangle(h[2]);
+    (ax & ay & (az | (dim != 3))).then(|| Vec3::new(x, y, if dim == 3 { z } else { 0.0 }))
 }
 
 /// The random words of one stream: four from the key's hash, then a generator.
@@ -263,17 +299,14 @@ impl Stream {
     /// A vector of `dim` iid deviates (z = 0 in 2D).
     #[inline(always)]
     pub fn normal_vec(&mut self, dim: u8) -> Vec3 {
-        if self.method == NormalMethod::Ziggurat && self.bits.used == 0 {
+        if self.method == NormalMethod::Ziggurat
+            && self.bits.used == 0
+            && let Some(g) = rectangles(&self.bits.head, dim)
+        {
             // The usual case: each of the first `dim` head words lands in its
-            // rectangle; one test for all, and the same numbers as one at a time.
-            let h = self.bits.head;
-            let (x, ax) = crate::ziggurat::rectangle(h[0]);
-            let (y, ay) = crate::ziggurat::rectangle(h[1]);
-            let (z, az) = crate::ziggurat::rectangle(h[2]);
-            if ax & ay & (az | (dim != 3)) {
-                self.bits.used = dim as usize;
-                return Vec3::new(x, y, if dim == 3 { z } else { 0.0 });
-            }
+            // rectangle.
+            self.bits.used = dim as usize;
+            return g;
         }
         let x = self.normal();
         let y = self.normal();
@@ -332,6 +365,27 @@ impl Shape {
             }
         } else {
             shaped(&s.normal_vec(self.dim), r, inv_len2, self.sa, self.sab)
+        }
+    }
+
+    /// [`Shape::sample_along`] with the stream `key.stream(a, b, method)`, the same
+    /// numbers (the usual case without building the stream: [`StepKey::normal_vec`]).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn sample_pair(
+        &self,
+        key: &StepKey,
+        (a, b): (u32, u32),
+        method: NormalMethod,
+        r: &Vec3,
+        len: Real,
+        inv_len2: Real,
+    ) -> Vec3 {
+        if self.central {
+            self.sample_along(&mut key.stream(a, b, method), r, len, inv_len2)
+        } else {
+            let g = key.normal_vec(a, b, method, self.dim);
+            shaped(&g, r, inv_len2, self.sa, self.sab)
         }
     }
 }

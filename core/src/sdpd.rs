@@ -429,8 +429,7 @@ fn pairs<
         if NOISE {
             let (a, b) = (st.id[i], st.id[j]);
             let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-            let mut s = key.stream(lo, hi, normals);
-            let x = shape.sample_along(&mut s, &rij, r, inv_r2);
+            let x = shape.sample_pair(&key, (lo, hi), normals, &rij, r, inv_r2);
             // sqrt(2 kT gamma / dt) = sqrt(2 kT c / dt) sqrt(F): the root of `c`
             // does not wait for `r`, and Lucy's sqrt(F) needs none. +X on the
             // lower id: which one that is is a coin flip in cell order, so the

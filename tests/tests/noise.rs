@@ -2,7 +2,7 @@
 //! the model reference (section 3), and against the matrix definitions
 //! (`dW e`, `S e`, `T e`) the exact sampler replaces.
 
-use sdpd::noise::{NoiseVariant, NormalMethod, Shape, Stream};
+use sdpd::noise::{NoiseVariant, NormalMethod, Shape, StepKey, Stream};
 use sdpd::{Real, Vec3};
 
 const DRAWS: u32 = 1_000_000;
@@ -241,6 +241,12 @@ fn a_vector_of_deviates_is_the_deviates_one_at_a_time() {
                     s.normal().to_bits(),
                     "{m:?} {dim}D b={b}: next"
                 );
+                // The pair loop's shortcut, which builds no stream in the usual case.
+                let key = StepKey::new(5, 0, 9);
+                let quick = key.normal_vec(0, b, m, dim);
+                for a in 0..3 {
+                    assert_eq!(quick[a].to_bits(), got[a].to_bits(), "{m:?} {dim}D b={b}");
+                }
             }
         }
     }
