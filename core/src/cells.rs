@@ -173,7 +173,7 @@ impl CellGrid {
     #[inline(always)]
     pub fn for_each_pair_in<F: FnMut(usize, usize, usize, usize, Vec3, Real)>(
         &self,
-        cells: core::ops::Range<usize>,
+        cells: impl Iterator<Item = usize>,
         pos: &[Vec3],
         bins: Bins<'_>,
         cutoff: Real,
@@ -187,8 +187,7 @@ impl CellGrid {
         let stencil: &[[i32; 3]] = if self.dim == 3 { &STENCIL3 } else { &STENCIL2 };
         let end = |c: usize| if c + 1 < nc { start[c + 1] } else { n } as usize;
         let [nx, ny, nz] = self.n;
-        let last = if cells.end < nc { cells.end } else { nc };
-        for c in cells.start..last {
+        for c in cells.take_while(|&c| c < nc) {
             let (ix, iy, iz) = (c / (ny * nz), (c / nz) % ny, c % nz);
             let (c0, c1) = (start[c] as usize, end(c));
             if c0 == c1 {

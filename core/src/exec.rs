@@ -56,10 +56,14 @@ pub trait PairPass: Sync {
     /// `c = cells()`); increasing in `c`.
     fn first_slot(&self, c: usize) -> usize;
 
-    /// Compute the pairs whose first cell is in `cells`, in the pass's order, as
-    /// `emit(a, b, value)` with the slots `a`, `b` of the two particles. Pure:
-    /// reads the state only.
-    fn visit<F: FnMut(usize, usize, Self::Value)>(&self, cells: Range<usize>, emit: F);
+    /// Compute the pairs whose first cell is one of `cells`, cell after cell in the
+    /// order given (increasing indices: the pass's order), as `emit(a, b, value)` with
+    /// the slots `a`, `b` of the two particles. Pure: reads the state only.
+    fn visit<I: Iterator<Item = usize>, F: FnMut(usize, usize, Self::Value)>(
+        &self,
+        cells: I,
+        emit: F,
+    );
 
     /// Add the first particle's share of `v` to its accumulator.
     fn add_first(acc: &mut Self::Acc, v: Self::Value);
@@ -222,12 +226,14 @@ impl Runner for Serial {
     #[inline(always)]
     fn run<P: PairPass>(&mut self, pass: &P, acc: &mut [P::Acc]) {
         let slabs = Slabs::of(pass);
-        // One group, all of whose slots are at hand: the order of `run_group`.
-        for x in slabs.order(0..slabs.count()) {
-            pass.visit(slabs.cells_of(x), |a, b, v| {
-                P::add_first(&mut acc[a], v);
-                P::add_second(&mut acc[b], v);
-            });
-        }
+        // One group, all of whose slots are at hand: the order of `run_group`, in
+        // one visit.
+        let cells = slabs
+            .order(0..slabs.count())
+            .flat_map(|x| slabs.cells_of(x));
+        pass.visit(cells, |a, b, v| {
+            P::add_first(&mut acc[a], v);
+            P::add_second(&mut acc[b], v);
+        });
     }
 }

@@ -91,7 +91,11 @@ impl PairPass for DensityPass<'_> {
     }
 
     #[inline(always)]
-    fn visit<F: FnMut(usize, usize, Real)>(&self, cells: core::ops::Range<usize>, mut emit: F) {
+    fn visit<I: Iterator<Item = usize>, F: FnMut(usize, usize, Real)>(
+        &self,
+        cells: I,
+        mut emit: F,
+    ) {
         let k = self.p.kernel();
         let support = k.support();
         self.grid
@@ -304,7 +308,11 @@ impl PairPass for ForcePass<'_> {
     }
 
     #[inline(always)]
-    fn visit<F: FnMut(usize, usize, Vec3)>(&self, cells: core::ops::Range<usize>, mut emit: F) {
+    fn visit<I: Iterator<Item = usize>, F: FnMut(usize, usize, Vec3)>(
+        &self,
+        cells: I,
+        mut emit: F,
+    ) {
         let s = &self;
         pair_forces_in(s.p, s.grid, s.st, s.d, s.step, cells, |a, b, _, _, _, f| {
             emit(a, b, *f)
@@ -347,7 +355,7 @@ fn pair_forces_in<S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3)>(
     st: State<'_>,
     d: Dens<'_>,
     step: u64,
-    c: core::ops::Range<usize>,
+    c: impl Iterator<Item = usize>,
     sink: S,
 ) {
     let noise = p.config().kt > 0.0;
@@ -379,7 +387,7 @@ fn pairs<
     st: State<'_>,
     d: Dens<'_>,
     step: u64,
-    cells: core::ops::Range<usize>,
+    cells: impl Iterator<Item = usize>,
     mut sink: S,
 ) {
     let cfg = p.config();

@@ -224,7 +224,7 @@ impl PairPass for Recorded {
     fn first_slot(&self, c: usize) -> usize {
         c * self.k
     }
-    fn visit<F: FnMut(usize, usize, u64)>(&self, cells: std::ops::Range<usize>, mut emit: F) {
+    fn visit<I: Iterator<Item = usize>, F: FnMut(usize, usize, u64)>(&self, cells: I, mut emit: F) {
         for c in cells {
             for (a, b) in self.pairs(c) {
                 emit(a, b, (a as u64) << 32 | b as u64);
