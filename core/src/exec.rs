@@ -184,7 +184,7 @@ pub fn run_group<'a, P: PairPass, H: Handoff<'a, P::Acc>>(
     next: Part<'a, P::Acc>,
     handoff: &mut H,
 ) {
-    let first = group.start;
+    let lowest_layer = slabs.layers_of(group.start).start;
     let order = slabs.order(group);
     // The slots outside `own` that the layer being visited reaches: `next` for the
     // first layer, none in between, the group's lowest layer for the last.
@@ -193,7 +193,7 @@ pub fn run_group<'a, P: PairPass, H: Handoff<'a, P::Acc>>(
         if i == 1 {
             handoff.give(core::mem::replace(&mut other, Part::new(0, &mut [])));
         }
-        let lowest = x == slabs.layers_of(first).start && i > 0;
+        let lowest = x == lowest_layer && i > 0;
         if lowest {
             other = handoff.take();
         }

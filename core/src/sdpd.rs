@@ -345,8 +345,8 @@ pub(crate) fn pair_forces<S: FnMut(usize, usize, &Vec3, &Vec3)>(
     })
 }
 
-/// [`pair_forces`] for the pairs whose first cell is in `cells`, as `sink(a, b, i, j, r_ij, f_ij)` with
-/// the slots `a`, `b` of `i`, `j`.
+/// [`pair_forces`] for the pairs whose first cell is one of `cells`, as
+/// `sink(a, b, i, j, r_ij, f_ij)` with the slots `a`, `b` of `i`, `j`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn pair_forces_in<S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3)>(

@@ -96,7 +96,7 @@ impl Runner for Threads {
             .threads
             .min(n / MIN_SLOTS_PER_THREAD)
             .min(slabs.count());
-        if t <= 1 || pass.layers() < 3 {
+        if t <= 1 {
             return Serial.run(pass, acc);
         }
         let cuts = cuts(pass, n, t);
@@ -116,17 +116,14 @@ impl Runner for Threads {
             at = end;
         }
         // Channel g carries group g's lowest layer from thread g - 1 to thread g.
-        let (mut senders, mut receivers): (Vec<_>, Vec<_>) =
+        let (mut senders, receivers): (Vec<_>, Vec<_>) =
             (0..t).map(|_| sync_channel::<Part<'_, P::Acc>>(1)).unzip();
         senders.rotate_left(1);
         let mut jobs = Vec::with_capacity(t);
-        for (g, own) in rest.into_iter().enumerate() {
+        let relays = senders.into_iter().zip(receivers);
+        for (g, (own, (give, take))) in rest.into_iter().zip(relays).enumerate() {
             let next = lowest[(g + 1) % t].take().expect("each lowest layer once");
-            let relay = Relay {
-                give: senders.remove(0),
-                take: receivers.remove(0),
-            };
-            jobs.push((cuts[g]..cuts[g + 1], own, next, relay));
+            jobs.push((cuts[g]..cuts[g + 1], own, next, Relay { give, take }));
         }
         let slabs = &slabs;
         std::thread::scope(|s| {
