@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Cross-target determinism: the `golden` preset must end in the same state hash on
-# x86_64 (cargo test), wasm32-wasip1 (under Node's WASI) and a bare-metal Cortex-M4F
+# x86_64 (cargo test; again built with -C target-cpu=native), wasm32-wasip1 (under
+# Node's WASI) and a bare-metal Cortex-M4F
 # (thumbv7em-none-eabihf under qemu-system-arm -machine mps2-an386), for each backend:
 # f64 (libm), f32 (libm), f32 + micromath. Every hash is compared with the constant in
 # tests/golden_hashes.rs; prints a table and exits non-zero on any mismatch.
@@ -23,7 +24,7 @@ esac
 
 golden=tests/golden_hashes.rs
 backends=(f64 f32 micromath)
-targets=(x86_64 wasm32-wasip1 thumbv7em-none-eabihf)
+targets=(x86_64 x86_64-native wasm32-wasip1 thumbv7em-none-eabihf)
 tdir="${CARGO_TARGET_DIR:-target}/portability"
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
@@ -133,6 +134,16 @@ for b in "${backends[@]}"; do
     hash[x86_64/$b]="${hash[x86_64/$b]}(failed)"
   fi
 
+  echo "-- x86_64 built for this machine's CPU (-C target-cpu=native: AVX2, FMA if it has them), $b"
+  log="$out/native-$b.log"
+  # The compiler may use wider vectors but never fuses a multiply and an add the
+  # source does not ask for: the same bits. A failed test (the hash differs when
+  # minting) still prints its hash, which the table compares.
+  # shellcheck disable=SC2086
+  RUSTFLAGS="-C target-cpu=native" cargo test --release --locked -q -p sdpd -p sdpd-tests \
+    --test golden $sdf --target-dir "$tdir/native" -- --nocapture >"$log" 2>&1 || true
+  record x86_64-native "$b" "$log"
+
   echo "-- wasm32-wasip1, $b: node tests/wasi/run.mjs"
   log="$out/wasm-$b.log"
   # shellcheck disable=SC2086
@@ -176,6 +187,7 @@ if [ "$mint" = 1 ]; then
   for b in "${backends[@]}"; do
     h=${hash[x86_64/$b]}
     if [ "${hash[wasm32-wasip1/$b]}" != "$h" ] || [ "${hash[thumbv7em-none-eabihf/$b]}" != "$h" ] \
+      || [ "${hash[x86_64-native/$b]}" != "$h" ] \
       || ! [[ "$h" =~ ^0x[0-9a-f]{16}$ ]]; then
       echo "NOT minting: the targets disagree on $b (see the table); find out why first" >&2
       exit 1
