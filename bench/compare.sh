@@ -3,14 +3,16 @@
 #
 #   bash bench/compare.sh
 #
-# Installs PyPI's LAMMPS (bench/lammps/install.sh), builds sdpd's benchmark (f64 and f32),
-# then times, alternating, REPEATS times each: LAMMPS on one core, sdpd f64, sdpd f32; then
+# Installs PyPI's LAMMPS (bench/lammps/install.sh), builds sdpd's benchmark (f64 and f32,
+# and f64 for this machine's CPU: -C target-cpu=native, the same bits), then times,
+# alternating, REPEATS times each: LAMMPS on one core, sdpd f64, f32, f64 native; then
 # once each: LAMMPS with summation density (sph/rhosum) and LAMMPS on 2 MPI ranks. Prints
 # one table; the best of the repeats counts (the machine may be shared). Logs go to
 # bench/out/.
 #
 # Environment: REPEATS (2), LMP_STEPS (60), LMP_WARMUP (10), SDPD_STEPS (50), SKIN (0.8),
-# N (44), SUM_STEPS (40), MPI2 (1: also run LAMMPS on 2 ranks; 0: skip).
+# N (44), SUM_STEPS (40), MPI2 (1: also run LAMMPS on 2 ranks; 0: skip), NATIVE (1: also
+# the native build; 0: skip).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 REPEATS="${REPEATS:-2}"
@@ -21,6 +23,7 @@ SUM_STEPS="${SUM_STEPS:-40}"
 SKIN="${SKIN:-0.8}"
 N="${N:-44}"
 MPI2="${MPI2:-1}"
+NATIVE="${NATIVE:-1}"
 ROW="noise on (espanol-revenga)"
 out=bench/out
 mkdir -p "$out"
@@ -60,6 +63,18 @@ if sdpd32="$(build "$out/build-f32.log" --features f32,sdpd-cli/f32)" && [ -n "$
 else
   grep -m 1 -A 3 '^error' "$out/build-f32.log" >&2 || true
   echo "compare.sh: the f32 build failed (see $out/build-f32.log); its rows are left out" >&2
+fi
+sdpd64n_copy=""
+if [ "$NATIVE" = 1 ]; then
+  # Its own target directory: other RUSTFLAGS would rebuild the default one.
+  if sdpd64n="$(export RUSTFLAGS="-C target-cpu=native"
+    build "$out/build-f64-native.log" --target-dir "${CARGO_TARGET_DIR:-target}/native")" &&
+    [ -n "$sdpd64n" ]; then
+    sdpd64n_copy="$out/bench-f64-native"
+    cp "$sdpd64n" "$sdpd64n_copy"
+  else
+    echo "compare.sh: the native build failed (see $out/build-f64-native.log); its row is left out" >&2
+  fi
 fi
 sdpd_version="$(sed -n 's/^version = "\(.*\)"/\1/p' Cargo.toml | head -n 1)"
 sdpd_commit="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
@@ -137,6 +152,7 @@ for r in $(seq 1 "$REPEATS"); do
   run_lammps "cont-1-r$r" 1 cont "$LMP_STEPS"
   run_sdpd "f64-r$r" "$sdpd64_copy" f64
   if [ -n "$sdpd32_copy" ]; then run_sdpd "f32-r$r" "$sdpd32_copy" f32; fi
+  if [ -n "$sdpd64n_copy" ]; then run_sdpd "f64n-r$r" "$sdpd64n_copy" f64; fi
 done
 run_lammps "sum-1" 1 sum "$SUM_STEPS"
 if [ "$MPI2" = 1 ]; then run_lammps "cont-2" 2 cont "$LMP_STEPS" || echo "compare.sh: LAMMPS on 2 ranks failed" >&2; fi
@@ -169,16 +185,18 @@ row() { # $1 label prefix, $2 description
 }
 row f64- "sdpd (summation density)"
 row f32- "sdpd (summation density)"
+row f64n- "sdpd, -C target-cpu=native"
 row cont-1- "LAMMPS (continuity density)"
 row sum-1 "LAMMPS (sph/rhosum summation)"
 echo "ratio: sdpd/LAMMPS against the LAMMPS continuity row; B/part: each code's own accounting"
 echo "(sdpd: storage; LAMMPS: 'Per MPI rank memory allocation'); RSS/part: peak resident set / particles"
+[ -z "$sdpd64n_copy" ] || echo "native: built for this machine's CPU, the same bits (tests/ci/suite-portability.sh checks it)"
 echo
 echo "not single-core (for reference):"
 row cont-2 "LAMMPS, 2 MPI ranks (continuity)"
 echo
 echo "commands:"
-echo "  sdpd:   cargo build --release -p sdpd-examples --example bench [--features f32,sdpd-cli/f32]; bench --steps $SDPD_STEPS --n $N (row \"$ROW\")"
+echo "  sdpd:   cargo build --release -p sdpd-examples --example bench [--features f32,sdpd-cli/f32] (native: RUSTFLAGS='-C target-cpu=native'); bench --steps $SDPD_STEPS --n $N (row \"$ROW\")"
 echo "  LAMMPS: OMP_NUM_THREADS=1 LD_LIBRARY_PATH=bench/.venv/lib ${lmp#"$PWD"/} -in bench/lammps/fluid44.lmp -var n $N -var skin $SKIN -var warmup $LMP_WARMUP -var steps $LMP_STEPS -var density cont|sum"
 echo "          (2 ranks: bench/.venv/bin/mpirun -np 2 lmp ...)"
 echo "logs and raw results: $out/"
