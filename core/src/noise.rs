@@ -14,8 +14,11 @@
 //! | `espanol-revenga` | `-gamma_ER (v + e(e.v))` | `(1, 2)` with `gamma_ER` | yes |
 //! | `central` | `-b e(e.v)` | `(0, 1)` with `b` | yes, conserves angular momentum |
 //!
-//! The stream for a pair is keyed by a splitmix64 hash of
-//! `(seed, step, min(id_i, id_j), max(id_i, id_j))`: its first four 32-bit words are
+//! The stream for a pair is keyed by a splitmix64 hash of `(seed, step, i, j)`, with
+//! `i < j` the two particles' storage indices: the ranks of their ids, since
+//! particles are held in id order (the ids themselves when they are `0..n`, as every
+//! scene builds them; other ids in the same order give the same numbers, and the
+//! pair loop need not look the ids up). Its first four 32-bit words are
 //! the two 64-bit hash values themselves (enough for a pair's three ziggurat normals
 //! 96% of the time), the rest come from an `XorShiftRng` seeded from them
 //! ([`StepKey::stream`]). So the numbers do not depend on the order pairs are
@@ -177,10 +180,11 @@ impl StepKey {
     /// land in their rectangles).
     #[inline(always)]
     pub fn normal_vec(&self, a: u32, b: u32, method: NormalMethod, dim: u8) -> Vec3 {
-        if method == NormalMethod::Ziggurat
-            && let Some(g) = rectangles(&self.head(a, b), dim)
-        {
-            return g;
+        if method == NormalMethod::Ziggurat {
+            let (g, inside) = rectangles_or_not(&self.head(a, b), dim);
+            if inside {
+                return g;
+            }
         }
         self.stream_normal_vec(a, b, method, dim)
     }
@@ -197,10 +201,18 @@ impl StepKey {
 /// rectangle (one test for all): the numbers one at a time would give.
 #[inline(always)]
 fn rectangles(h: &[u32; 4], dim: u8) -> Option<Vec3> {
+    let (g, inside) = rectangles_or_not(h, dim);
+    inside.then_some(g)
+}
+
+/// [`rectangles`] as the deviates and whether they are the ones (no branch).
+#[inline(always)]
+fn rectangles_or_not(h: &[u32; 4], dim: u8) -> (Vec3, bool) {
     let (x, ax) = crate::ziggurat::rectangle(h[0]);
     let (y, ay) = crate::ziggurat::rectangle(h[1]);
     let (z, az) = crate::ziggurat::rectangle(h[2]);
-    (ax & ay & (az | (dim != 3))).then(|| Vec3::new(x, y, if dim == 3 { z } else { 0.0 }))
+    let z = if dim == 3 { z } else { 0.0 };
+    (Vec3::new(x, y, z), ax & ay & (az | (dim != 3)))
 }
 
 /// The random words of one stream: four from the key's hash, then a generator.

@@ -359,19 +359,45 @@ fn pair_forces_in<S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3)>(
     sink: S,
 ) {
     let noise = p.config().kt > 0.0;
+    if p.config().dim == 3 {
+        pairs_by::<true, S>(p, grid, st, d, step, c, noise, sink)
+    } else {
+        pairs_by::<false, S>(p, grid, st, d, step, c, noise, sink)
+    }
+}
+
+/// [`pairs`] for the friction form and noise of `p`, in 3D or 2D (`D3`).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn pairs_by<const D3: bool, S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3)>(
+    p: &Params,
+    grid: &CellGrid,
+    st: State<'_>,
+    d: Dens<'_>,
+    step: u64,
+    c: impl Iterator<Item = usize>,
+    noise: bool,
+    sink: S,
+) {
     match (p.config().noise, noise) {
         (NoiseVariant::Paper | NoiseVariant::Full, false) => {
-            pairs::<MORRIS, false, S>(p, grid, st, d, step, c, sink)
+            pairs::<MORRIS, false, D3, S>(p, grid, st, d, step, c, sink)
         }
         (NoiseVariant::Paper | NoiseVariant::Full, true) => {
-            pairs::<MORRIS, true, S>(p, grid, st, d, step, c, sink)
+            pairs::<MORRIS, true, D3, S>(p, grid, st, d, step, c, sink)
         }
         (NoiseVariant::EspanolRevenga, false) => {
-            pairs::<ER, false, S>(p, grid, st, d, step, c, sink)
+            pairs::<ER, false, D3, S>(p, grid, st, d, step, c, sink)
         }
-        (NoiseVariant::EspanolRevenga, true) => pairs::<ER, true, S>(p, grid, st, d, step, c, sink),
-        (NoiseVariant::Central, false) => pairs::<CENTRAL, false, S>(p, grid, st, d, step, c, sink),
-        (NoiseVariant::Central, true) => pairs::<CENTRAL, true, S>(p, grid, st, d, step, c, sink),
+        (NoiseVariant::EspanolRevenga, true) => {
+            pairs::<ER, true, D3, S>(p, grid, st, d, step, c, sink)
+        }
+        (NoiseVariant::Central, false) => {
+            pairs::<CENTRAL, false, D3, S>(p, grid, st, d, step, c, sink)
+        }
+        (NoiseVariant::Central, true) => {
+            pairs::<CENTRAL, true, D3, S>(p, grid, st, d, step, c, sink)
+        }
     }
 }
 
@@ -380,6 +406,7 @@ fn pair_forces_in<S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3)>(
 fn pairs<
     const FRICTION: u8,
     const NOISE: bool,
+    const D3: bool,
     S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3),
 >(
     p: &Params,
@@ -392,7 +419,9 @@ fn pairs<
 ) {
     let cfg = p.config();
     let k = p.kernel();
-    let dim = cfg.dim;
+    // The dimension as a constant: the noise's third deviate is known to be drawn
+    // (3D) or not (2D) where the code is compiled.
+    let dim: u8 = if D3 { 3 } else { 2 };
     let dimr = dim as Real;
     let eta = cfg.eta;
     let er_a = 2.0 * eta * (dimr + 2.0) / (dimr + 3.0);
@@ -435,7 +464,8 @@ fn pairs<
             }
         };
         if NOISE {
-            let (a, b) = (st.id[i], st.id[j]);
+            // Keyed by the particle indices, the ranks of the ids ([`crate::noise`]).
+            let (a, b) = (i as u32, j as u32);
             let (lo, hi) = if a < b { (a, b) } else { (b, a) };
             let x = shape.sample_pair(&key, (lo, hi), normals, &rij, r, inv_r2);
             // sqrt(2 kT gamma / dt) = sqrt(2 kT c / dt) sqrt(F): the root of `c`

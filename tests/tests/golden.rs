@@ -109,6 +109,38 @@ fn the_insertion_order_does_not_change_the_hash() {
     }
 }
 
+/// The pair noise is keyed by the pair's particle indices, the ranks of their ids
+/// (particles are held in id order): other ids in the same order give the same
+/// trajectory (here without the chains, which need consecutive ids).
+#[test]
+fn the_noise_follows_the_rank_of_the_ids_not_their_values() {
+    let scene = golden_scene().unwrap();
+    let mut st0 = store();
+    let reference = scene.build(st0.slices()).unwrap();
+    let run_with_ids = |id: &dyn Fn(usize) -> u32| {
+        let mut st = store();
+        let mut b = Builder::new(*reference.params(), st.slices()).unwrap();
+        for i in 0..reference.len() {
+            b.add_particle(Particle {
+                id: id(i),
+                kind: reference.kinds()[i],
+                pos: reference.positions()[i],
+                vel: reference.velocities()[i],
+            })
+            .unwrap();
+        }
+        let mut sim = b.build().unwrap();
+        sim.run(GOLDEN_STEPS).unwrap();
+        (sim.positions().to_vec(), sim.velocities().to_vec())
+    };
+    let dense = run_with_ids(&|i| i as u32);
+    let spread = run_with_ids(&|i| 5 + 3 * i as u32);
+    assert!(
+        dense == spread,
+        "ids 5 + 3k and ids k (the same ranks) give different trajectories"
+    );
+}
+
 #[test]
 fn the_same_seed_gives_the_same_hash_and_another_seed_another() {
     let scene = golden_scene().unwrap();
