@@ -283,6 +283,7 @@ pub(crate) struct Dens<'s> {
 }
 
 /// The force pass: the total pair force of every pair within the support.
+#[derive(Clone, Copy)]
 struct ForcePass<'s> {
     p: &'s Params,
     grid: &'s CellGrid,
@@ -314,9 +315,7 @@ impl PairPass for ForcePass<'_> {
         mut emit: F,
     ) {
         let s = &self;
-        pair_forces_in(s.p, s.grid, s.st, s.d, s.step, cells, |a, b, _, _, _, f| {
-            emit(a, b, *f)
-        });
+        pair_forces_in(s, cells, |a, b, _, _, _, f| emit(a, b, *f));
     }
 
     #[inline(always)]
@@ -340,83 +339,71 @@ pub(crate) fn pair_forces<S: FnMut(usize, usize, &Vec3, &Vec3)>(
     step: u64,
     mut sink: S,
 ) {
-    pair_forces_in(p, grid, st, d, step, 0..grid.cells(), |_, _, i, j, r, f| {
-        sink(i, j, r, f)
-    })
+    let pass = ForcePass {
+        p,
+        grid,
+        st,
+        d,
+        step,
+    };
+    pair_forces_in(&pass, 0..grid.cells(), |_, _, i, j, r, f| sink(i, j, r, f))
 }
 
-/// [`pair_forces`] for the pairs whose first cell is one of `cells`, as
+/// [`pair_forces`] for the pairs of `pass` whose first cell is one of `cells`, as
 /// `sink(a, b, i, j, r_ij, f_ij)` with the slots `a`, `b` of `i`, `j`.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn pair_forces_in<S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3)>(
-    p: &Params,
-    grid: &CellGrid,
-    st: State<'_>,
-    d: Dens<'_>,
-    step: u64,
-    c: impl Iterator<Item = usize>,
+    pass: &ForcePass<'_>,
+    cells: impl Iterator<Item = usize>,
     sink: S,
 ) {
-    let noise = p.config().kt > 0.0;
-    if p.config().dim == 3 {
-        pairs_by::<true, S>(p, grid, st, d, step, c, noise, sink)
+    if pass.p.config().dim == 3 {
+        pairs_by::<true, S>(pass, cells, sink)
     } else {
-        pairs_by::<false, S>(p, grid, st, d, step, c, noise, sink)
+        pairs_by::<false, S>(pass, cells, sink)
     }
 }
 
-/// [`pairs`] for the friction form and noise of `p`, in 3D or 2D (`D3`).
+/// [`pairs`] for the friction form and noise of the pass, in 3D or 2D (`D3`).
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn pairs_by<const D3: bool, S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3)>(
-    p: &Params,
-    grid: &CellGrid,
-    st: State<'_>,
-    d: Dens<'_>,
-    step: u64,
+    pass: &ForcePass<'_>,
     c: impl Iterator<Item = usize>,
-    noise: bool,
     sink: S,
 ) {
-    match (p.config().noise, noise) {
+    let noise = pass.p.config().kt > 0.0;
+    match (pass.p.config().noise, noise) {
         (NoiseVariant::Paper | NoiseVariant::Full, false) => {
-            pairs::<MORRIS, false, D3, S>(p, grid, st, d, step, c, sink)
+            pairs::<MORRIS, false, D3, S>(pass, c, sink)
         }
         (NoiseVariant::Paper | NoiseVariant::Full, true) => {
-            pairs::<MORRIS, true, D3, S>(p, grid, st, d, step, c, sink)
+            pairs::<MORRIS, true, D3, S>(pass, c, sink)
         }
-        (NoiseVariant::EspanolRevenga, false) => {
-            pairs::<ER, false, D3, S>(p, grid, st, d, step, c, sink)
-        }
-        (NoiseVariant::EspanolRevenga, true) => {
-            pairs::<ER, true, D3, S>(p, grid, st, d, step, c, sink)
-        }
-        (NoiseVariant::Central, false) => {
-            pairs::<CENTRAL, false, D3, S>(p, grid, st, d, step, c, sink)
-        }
-        (NoiseVariant::Central, true) => {
-            pairs::<CENTRAL, true, D3, S>(p, grid, st, d, step, c, sink)
-        }
+        (NoiseVariant::EspanolRevenga, false) => pairs::<ER, false, D3, S>(pass, c, sink),
+        (NoiseVariant::EspanolRevenga, true) => pairs::<ER, true, D3, S>(pass, c, sink),
+        (NoiseVariant::Central, false) => pairs::<CENTRAL, false, D3, S>(pass, c, sink),
+        (NoiseVariant::Central, true) => pairs::<CENTRAL, true, D3, S>(pass, c, sink),
     }
 }
 
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn pairs<
     const FRICTION: u8,
     const NOISE: bool,
     const D3: bool,
     S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3),
 >(
-    p: &Params,
-    grid: &CellGrid,
-    st: State<'_>,
-    d: Dens<'_>,
-    step: u64,
+    pass: &ForcePass<'_>,
     cells: impl Iterator<Item = usize>,
     mut sink: S,
 ) {
+    let ForcePass {
+        p,
+        grid,
+        st,
+        d,
+        step,
+    } = *pass;
     let cfg = p.config();
     let k = p.kernel();
     // The dimension as a constant: the noise's third deviate is known to be drawn
