@@ -262,7 +262,8 @@ pub struct Stream {
 }
 
 impl Stream {
-    /// The stream of one key. For pair noise `a = min(id)`, `b = max(id)`.
+    /// The stream of one key. For pair noise `a` and `b` are the lower and the higher of
+    /// the two particle indices (the ranks of their ids).
     ///
     /// ```
     /// use sdpd::noise::{NormalMethod, Stream};

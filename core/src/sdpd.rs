@@ -314,8 +314,7 @@ impl PairPass for ForcePass<'_> {
         cells: I,
         mut emit: F,
     ) {
-        let s = &self;
-        pair_forces_in(s, cells, |a, b, _, _, _, f| emit(a, b, *f));
+        pair_forces_in(self, cells, |a, b, _, _, _, f| emit(a, b, *f));
     }
 
     #[inline(always)]
