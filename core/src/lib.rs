@@ -32,6 +32,9 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+#[cfg(feature = "std")]
+extern crate std;
+
 #[cfg(all(feature = "micromath", not(feature = "f32")))]
 compile_error!("the `micromath` feature needs `f32`");
 

@@ -1,7 +1,10 @@
 //! The maths shim: the only place in the crate that calls `libm` or `micromath`.
 //!
 //! Every other module calls `math::sqrt(x)` and friends by path. Square roots are
-//! always `libm` (correctly rounded, identical on every target); the transcendental
+//! correctly rounded, hence identical on every target: `libm`'s, or with the `std`
+//! feature the standard library's (the same IEEE operation, emitted in the build's own
+//! instruction encoding; libm's x86 version is legacy-SSE inline assembly, which stalls
+//! in code built for AVX-512); the transcendental
 //! functions come from `libm` by default and from `micromath` with the `micromath`
 //! feature (f32 only, approximate). `min`, `max` and `clamp` are written out so that
 //! signed zeros and NaN are handled the same on every target.
@@ -33,11 +36,15 @@ pub const ACCURACY: Real = 5e-3;
 /// ```
 #[inline(always)]
 pub fn sqrt(x: Real) -> Real {
-    #[cfg(not(feature = "f32"))]
+    #[cfg(feature = "std")]
+    {
+        x.sqrt()
+    }
+    #[cfg(all(not(feature = "std"), not(feature = "f32")))]
     {
         libm::sqrt(x)
     }
-    #[cfg(feature = "f32")]
+    #[cfg(all(not(feature = "std"), feature = "f32"))]
     {
         libm::sqrtf(x)
     }
@@ -51,7 +58,14 @@ pub fn sqrt(x: Real) -> Real {
 /// ```
 #[inline(always)]
 pub fn sqrt_f64(x: f64) -> f64 {
-    libm::sqrt(x)
+    #[cfg(feature = "std")]
+    {
+        x.sqrt()
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::sqrt(x)
+    }
 }
 
 /// Largest integer value not greater than `x`.
@@ -178,6 +192,51 @@ mod tests {
         for x in [1.5, -0.25, 0.0, -0.0, 3e-300 as Real] {
             assert_eq!(negate_if(x, true).to_bits(), (-x).to_bits());
             assert_eq!(negate_if(x, false).to_bits(), x.to_bits());
+        }
+    }
+
+    /// With `std` the square roots are the standard library's: they must be libm's
+    /// bits for every input, or the `std` builds would leave the golden trajectories.
+    /// Random bit patterns over every exponent (subnormals included), plus the edges.
+    #[cfg(feature = "std")]
+    #[test]
+    fn square_roots_are_libms_bits() {
+        let mut z = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            z ^= z << 13;
+            z ^= z >> 7;
+            z ^= z << 17;
+            z
+        };
+        /// libm's square root in the working precision, and a random `Real` from 64 bits.
+        #[cfg(not(feature = "f32"))]
+        fn libm_and_word(x: Real, w: u64) -> (Real, Real) {
+            (libm::sqrt(x), Real::from_bits(w >> 1))
+        }
+        #[cfg(feature = "f32")]
+        fn libm_and_word(x: Real, w: u64) -> (Real, Real) {
+            (libm::sqrtf(x), Real::from_bits((w >> 33) as u32))
+        }
+        let libm_sqrt = |x| libm_and_word(x, 0).0;
+        let word = |w| libm_and_word(0.0, w).1;
+        let edges = [
+            0.0,
+            -0.0,
+            f64::MIN_POSITIVE,
+            5e-324,
+            1.0,
+            2.0,
+            f64::MAX,
+            f64::INFINITY,
+        ];
+        let words = (0..200_000).map(|_| next());
+        for (x, r) in edges
+            .map(|x| (x, x as Real))
+            .into_iter()
+            .chain(words.map(|w| (f64::from_bits(w >> 1), word(w))))
+        {
+            assert_eq!(sqrt_f64(x).to_bits(), libm::sqrt(x).to_bits(), "sqrt {x:e}");
+            assert_eq!(sqrt(r).to_bits(), libm_sqrt(r).to_bits(), "sqrt {r:e}");
         }
     }
 }
