@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Cross-target determinism: the `golden` preset must end in the same state hash on
-# x86_64 (cargo test; again built with -C target-cpu=native), wasm32-wasip1 (under
+# x86_64 (cargo test; and tests/wasi's golden command built natively with the core's
+# std feature and -C target-cpu=native), wasm32-wasip1 (under
 # Node's WASI) and a bare-metal Cortex-M4F
 # (thumbv7em-none-eabihf under qemu-system-arm -machine mps2-an386), for each backend:
 # f64 (libm), f32 (libm), f32 + micromath. Every hash is compared with the constant in
@@ -134,14 +135,14 @@ for b in "${backends[@]}"; do
     hash[x86_64/$b]="${hash[x86_64/$b]}(failed)"
   fi
 
-  echo "-- x86_64 built for this machine's CPU (-C target-cpu=native: AVX2, FMA if it has them), $b"
+  echo "-- x86_64 built for this machine's CPU (-C target-cpu=native: AVX2, FMA if it has them), $b: tests/wasi natively, with std"
   log="$out/native-$b.log"
   # The compiler may use wider vectors but never fuses a multiply and an add the
-  # source does not ask for: the same bits. A failed test (the hash differs when
-  # minting) still prints its hash, which the table compares.
-  # shellcheck disable=SC2086
-  RUSTFLAGS="-C target-cpu=native" cargo test --release --locked -q -p sdpd -p sdpd-tests \
-    --test golden $sdf --target-dir "$tdir/native" -- --nocapture >"$log" 2>&1 || true
+  # source does not ask for: the same bits. The golden command of tests/wasi, built
+  # for this machine with the core's `std` feature (square roots as in the CLI).
+  RUSTFLAGS="-C target-cpu=native" cargo build --release --locked -q \
+    --manifest-path tests/wasi/Cargo.toml --target-dir "$tdir/native" --features "std${f:+,$b}"
+  "$tdir/native/release/sdpd-wasi" >"$log" 2>&1 || echo "   exit status $?"
   record x86_64-native "$b" "$log"
 
   echo "-- wasm32-wasip1, $b: node tests/wasi/run.mjs"
