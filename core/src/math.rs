@@ -36,15 +36,15 @@ pub const ACCURACY: Real = 5e-3;
 /// ```
 #[inline(always)]
 pub fn sqrt(x: Real) -> Real {
-    #[cfg(feature = "std")]
+    #[cfg(not(feature = "f32"))]
+    {
+        sqrt_f64(x)
+    }
+    #[cfg(all(feature = "f32", feature = "std"))]
     {
         x.sqrt()
     }
-    #[cfg(all(not(feature = "std"), not(feature = "f32")))]
-    {
-        libm::sqrt(x)
-    }
-    #[cfg(all(not(feature = "std"), feature = "f32"))]
+    #[cfg(all(feature = "f32", not(feature = "std")))]
     {
         libm::sqrtf(x)
     }
@@ -208,17 +208,24 @@ mod tests {
             z ^= z << 17;
             z
         };
-        /// libm's square root in the working precision, and a random `Real` from 64 bits.
+        /// libm's square root in the working precision.
         #[cfg(not(feature = "f32"))]
-        fn libm_and_word(x: Real, w: u64) -> (Real, Real) {
-            (libm::sqrt(x), Real::from_bits(w >> 1))
+        fn libm_sqrt(x: Real) -> Real {
+            libm::sqrt(x)
         }
         #[cfg(feature = "f32")]
-        fn libm_and_word(x: Real, w: u64) -> (Real, Real) {
-            (libm::sqrtf(x), Real::from_bits((w >> 33) as u32))
+        fn libm_sqrt(x: Real) -> Real {
+            libm::sqrtf(x)
         }
-        let libm_sqrt = |x| libm_and_word(x, 0).0;
-        let word = |w| libm_and_word(0.0, w).1;
+        /// A `Real` of random bits (sign clear) from 64 random bits.
+        #[cfg(not(feature = "f32"))]
+        fn word(w: u64) -> Real {
+            Real::from_bits(w >> 1)
+        }
+        #[cfg(feature = "f32")]
+        fn word(w: u64) -> Real {
+            Real::from_bits((w >> 33) as u32)
+        }
         let edges = [
             0.0,
             -0.0,
