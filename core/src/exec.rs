@@ -33,6 +33,11 @@
 //! The core has only [`Serial`] (it has no threads); the host's multi-threaded
 //! runner gives each thread a group of slabs, handing the lowest layers between
 //! threads.
+//!
+//! The step's per-particle loops go through the runner too
+//! ([`Runner::for_chunks`]): each item of such a loop is computed from that item
+//! alone, so a runner may cut the loop into chunks and run them anywhere, and the
+//! first error is that of the first failing item, as in one pass.
 
 use core::ops::Range;
 
@@ -78,6 +83,58 @@ pub trait PairPass: Sync {
 pub trait Runner {
     /// Run `pass` into `acc`, one initialised accumulator per slot.
     fn run<P: PairPass>(&mut self, pass: &P, acc: &mut [P::Acc]);
+
+    /// Run a per-particle loop: `f(start, chunk)` on consecutive chunks of `data`
+    /// that together are all of it, `start` the index of the chunk's first item; the
+    /// error of the first chunk (in index order) that fails, if any. `f` computes
+    /// each item from that item alone and stops at its chunk's first error, so the
+    /// result is that of one chunk, whatever the cut. By default: one chunk, on the
+    /// calling thread.
+    fn for_chunks<D: Chunk, E: Send, F: Fn(usize, D) -> Result<(), E> + Sync>(
+        &mut self,
+        data: D,
+        f: F,
+    ) -> Result<(), E> {
+        f(0, data)
+    }
+}
+
+/// What [`Runner::for_chunks`] cuts: a slice, shared or mutable, or a tuple of
+/// them, each as long as the first.
+pub trait Chunk: Sized + Send {
+    /// The number of items (of the first member).
+    fn items(&self) -> usize;
+    /// The first `k` items, and the rest.
+    fn cut(self, k: usize) -> (Self, Self);
+}
+
+impl<T: Send> Chunk for &mut [T] {
+    fn items(&self) -> usize {
+        self.len()
+    }
+    fn cut(self, k: usize) -> (Self, Self) {
+        self.split_at_mut(k)
+    }
+}
+
+impl<T: Sync> Chunk for &[T] {
+    fn items(&self) -> usize {
+        self.len()
+    }
+    fn cut(self, k: usize) -> (Self, Self) {
+        self.split_at(k)
+    }
+}
+
+impl<A: Chunk, B: Chunk> Chunk for (A, B) {
+    fn items(&self) -> usize {
+        self.0.items()
+    }
+    fn cut(self, k: usize) -> (Self, Self) {
+        let (a0, a1) = self.0.cut(k);
+        let (b0, b1) = self.1.cut(k);
+        ((a0, b0), (a1, b1))
+    }
 }
 
 /// The slabs of a pass: `layers / 2` runs of two or three consecutive layers (one

@@ -39,50 +39,61 @@ impl Sim<'_> {
         let dim = cfg.dim as usize;
         let n = self.n;
         let s = &mut self.s;
-        for i in 0..n {
-            let a = s.force[i] * inv_m[s.kind[i] as usize];
-            let mut x = s.pos[i] + s.vel[i] * dt + a * half_dt2;
-            for ax in 0..dim {
-                if !x[ax].is_finite() {
-                    return Err(StepError::NonFinite {
-                        step: next,
-                        particle: s.id[i],
-                        quantity: Quantity::Position,
-                    });
+        let (pos, vel, force, kind, id) = (&*s.pos, &*s.vel, &*s.force, &*s.kind, &*s.id);
+        let out = (&mut s.pos_next[..n], &mut s.vel_next[..n]);
+        runner.for_chunks(out, |start, (pos_next, vel_next)| {
+            for (k, (xo, vo)) in pos_next.iter_mut().zip(vel_next).enumerate() {
+                let i = start + k;
+                let a = force[i] * inv_m[kind[i] as usize];
+                let mut x = pos[i] + vel[i] * dt + a * half_dt2;
+                for ax in 0..dim {
+                    if !x[ax].is_finite() {
+                        return Err(StepError::NonFinite {
+                            step: next,
+                            particle: id[i],
+                            quantity: Quantity::Position,
+                        });
+                    }
+                    x[ax] = wrap_coord(x[ax], cfg.box_len[ax]);
                 }
-                x[ax] = wrap_coord(x[ax], cfg.box_len[ax]);
+                *xo = x;
+                *vo = vel[i] + a * (lam * dt);
             }
-            s.pos_next[i] = x;
-            s.vel_next[i] = s.vel[i] + a * (lam * dt);
-        }
+            Ok(())
+        })?;
         let (st, mut w) = self.s.split(n, self.nb, Eval::Next);
         let res = sdpd::forces(&self.params, &self.grid, st, &mut w, next, runner);
         let res = res.and_then(|()| {
             let limit = 10.0 * cfg.eos.sound_speed();
             let limit2 = limit * limit;
             let s = &mut self.s;
-            for i in 0..n {
-                let h = 0.5 * dt * inv_m[s.kind[i] as usize];
-                let v = s.vel[i] + (s.force[i] + s.force_next[i]) * h;
-                let v2 = v.norm_squared();
-                if !v2.is_finite() {
-                    return Err(StepError::NonFinite {
-                        step: next,
-                        particle: s.id[i],
-                        quantity: Quantity::Velocity,
-                    });
+            let (vel, force, force_next) = (&*s.vel, &*s.force, &*s.force_next);
+            let (kind, id) = (&*s.kind, &*s.id);
+            runner.for_chunks(&mut s.vel_next[..n], |start, vel_next| {
+                for (k, vo) in vel_next.iter_mut().enumerate() {
+                    let i = start + k;
+                    let h = 0.5 * dt * inv_m[kind[i] as usize];
+                    let v = vel[i] + (force[i] + force_next[i]) * h;
+                    let v2 = v.norm_squared();
+                    if !v2.is_finite() {
+                        return Err(StepError::NonFinite {
+                            step: next,
+                            particle: id[i],
+                            quantity: Quantity::Velocity,
+                        });
+                    }
+                    if v2 > limit2 {
+                        return Err(StepError::TooFast {
+                            step: next,
+                            particle: id[i],
+                            speed: math::sqrt(v2) as f64,
+                            limit: limit as f64,
+                        });
+                    }
+                    *vo = v;
                 }
-                if v2 > limit2 {
-                    return Err(StepError::TooFast {
-                        step: next,
-                        particle: s.id[i],
-                        speed: math::sqrt(v2) as f64,
-                        limit: limit as f64,
-                    });
-                }
-                s.vel_next[i] = v;
-            }
-            Ok(())
+                Ok(())
+            })
         });
         match res {
             Ok(()) => {

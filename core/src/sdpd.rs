@@ -125,39 +125,95 @@ fn first_slot(grid: &CellGrid, bins: &Bins<'_>, n: usize, c: usize) -> usize {
     }
 }
 
+/// Values in slot order that [`to_particle_order`] moves: a slice, or a pair of
+/// slices moved together.
+trait Permute {
+    /// The value of one slot.
+    type Item: Copy;
+    /// The value of slot `k`.
+    fn at(&self, k: usize) -> Self::Item;
+    /// Put `carry` into slot `k`, and the value it held into `carry`.
+    fn swap(&mut self, k: usize, carry: &mut Self::Item);
+}
+
+impl<T: Copy> Permute for &mut [T] {
+    type Item = T;
+    fn at(&self, k: usize) -> T {
+        self[k]
+    }
+    fn swap(&mut self, k: usize, carry: &mut T) {
+        core::mem::swap(&mut self[k], carry);
+    }
+}
+
+impl<A: Permute, B: Permute> Permute for (A, B) {
+    type Item = (A::Item, B::Item);
+    fn at(&self, k: usize) -> Self::Item {
+        (self.0.at(k), self.1.at(k))
+    }
+    fn swap(&mut self, k: usize, carry: &mut Self::Item) {
+        self.0.swap(k, &mut carry.0);
+        self.1.swap(k, &mut carry.1);
+    }
+}
+
 /// Move `vals` from slot order to particle order in place: `vals[order[k]]`
 /// becomes the old `vals[k]`. The top bit of each `order` entry marks a visited
 /// slot while the cycles are followed, and is cleared again (particle indices are
 /// below 2^31: [`crate::Builder::add_particle`] stops at
 /// [`crate::storage::MAX_PARTICLES`]).
-fn to_particle_order<T: Copy>(vals: &mut [T], order: &mut [u32]) {
+fn to_particle_order<S: Permute>(mut vals: S, order: &mut [u32]) {
     const SEEN: u32 = 1 << 31;
-    let n = vals.len();
+    let n = order.len();
     for k in 0..n {
         if order[k] & SEEN != 0 {
             continue;
         }
         // Follow the cycle k -> order[k] -> ...: carry the value leaving each slot.
-        let mut carry = vals[k];
+        let mut carry = vals.at(k);
         let mut at = k;
         loop {
             let to = (order[at] & !SEEN) as usize;
             order[at] |= SEEN;
-            core::mem::swap(&mut vals[to], &mut carry);
+            vals.swap(to, &mut carry);
             at = to;
             if order[at] & SEEN != 0 {
                 break;
             }
         }
     }
-    for o in &mut order[..n] {
+    for o in order.iter_mut() {
         *o &= !SEEN;
     }
+}
+
+/// Set every value of `vals` to `v`.
+fn fill<T: Copy + Send + Sync, R: Runner>(runner: &mut R, vals: &mut [T], v: T) {
+    let Ok(()) = runner.for_chunks(vals, |_, part| {
+        part.fill(v);
+        Ok::<(), core::convert::Infallible>(())
+    });
 }
 
 /// Bin the particles and compute densities (particle order), and `1/d` and `p/d^2`
 /// (slot order, as the force pass reads them).
 pub(crate) fn density<R: Runner>(
+    p: &Params,
+    grid: &CellGrid,
+    st: State<'_>,
+    w: &mut Work<'_>,
+    step: u64,
+    runner: &mut R,
+) -> Result<(), StepError> {
+    density_in_slots(p, grid, st, w, step, runner)?;
+    let n = st.pos.len();
+    to_particle_order(&mut w.dens[..n], &mut w.bin.order[..n]);
+    Ok(())
+}
+
+/// Bin the particles and compute densities, `1/d` and `p/d^2`, all in slot order
+/// (the order of the binning, which the force pass reads).
+fn density_in_slots<R: Runner>(
     p: &Params,
     grid: &CellGrid,
     st: State<'_>,
@@ -173,7 +229,7 @@ pub(crate) fn density<R: Runner>(
     };
     grid.bin(st.pos, near, w.bin.order, w.bin.cell_start);
     let dens = &mut w.dens[..n];
-    dens.fill(p.kernel().w(0.0));
+    fill(runner, dens, p.kernel().w(0.0));
     let pass = DensityPass {
         p,
         grid,
@@ -182,44 +238,53 @@ pub(crate) fn density<R: Runner>(
     };
     runner.run(&pass, dens);
     let cfg = p.config();
-    let mut bad = false;
-    for k in 0..n {
-        let d = dens[k];
-        let i = w.bin.order[k] as usize;
-        let inv = 1.0 / d;
-        let pr = cfg.eos.pressure(cfg.masses[st.kind[i] as usize] * d);
-        w.inv_d[k] = inv;
-        w.pterm[k] = pr * inv * inv;
-        bad |= !(d.is_finite() && d > 0.0 && w.pterm[k].is_finite());
-    }
-    to_particle_order(dens, &mut w.bin.order[..n]);
-    if bad {
-        // Report the first particle, in particle order, that fails.
-        for i in 0..n {
-            let d = dens[i];
-            if !d.is_finite() {
-                return Err(StepError::NonFinite {
-                    step,
-                    particle: st.id[i],
-                    quantity: Quantity::Density,
-                });
-            }
-            if d <= 0.0 {
-                return Err(StepError::DensityNotPositive {
-                    step,
-                    particle: st.id[i],
-                    value: d as f64,
-                });
-            }
+    let (slot_dens, order) = (&*dens, &*w.bin.order);
+    let out = (&mut w.inv_d[..n], &mut w.pterm[..n]);
+    let bad = runner.for_chunks(out, |start, (inv_d, pterm)| {
+        for (k, (io, po)) in inv_d.iter_mut().zip(pterm).enumerate() {
+            let d = slot_dens[start + k];
+            let i = order[start + k] as usize;
             let inv = 1.0 / d;
             let pr = cfg.eos.pressure(cfg.masses[st.kind[i] as usize] * d);
-            if !(pr * inv * inv).is_finite() {
-                return Err(StepError::NonFinite {
-                    step,
-                    particle: st.id[i],
-                    quantity: Quantity::Density,
-                });
+            *io = inv;
+            *po = pr * inv * inv;
+            if !(d.is_finite() && d > 0.0 && po.is_finite()) {
+                return Err(());
             }
+        }
+        Ok(())
+    });
+    if bad.is_err() {
+        // Report the first particle, in particle order, that fails.
+        let mut first: Option<(u32, StepError)> = None;
+        for k in 0..n {
+            let (d, i) = (dens[k], w.bin.order[k]);
+            let inv = 1.0 / d;
+            let pr = cfg
+                .eos
+                .pressure(cfg.masses[st.kind[i as usize] as usize] * d);
+            let particle = st.id[i as usize];
+            let e = if !d.is_finite() || (d > 0.0 && !(pr * inv * inv).is_finite()) {
+                StepError::NonFinite {
+                    step,
+                    particle,
+                    quantity: Quantity::Density,
+                }
+            } else if d <= 0.0 {
+                StepError::DensityNotPositive {
+                    step,
+                    particle,
+                    value: d as f64,
+                }
+            } else {
+                continue;
+            };
+            if first.is_none_or(|(j, _)| i < j) {
+                first = Some((i, e));
+            }
+        }
+        if let Some((_, e)) = first {
+            return Err(e);
         }
     }
     Ok(())
@@ -239,9 +304,9 @@ pub(crate) fn forces<R: Runner>(
     step: u64,
     runner: &mut R,
 ) -> Result<(), StepError> {
-    density(p, grid, st, w, step, runner)?;
+    density_in_slots(p, grid, st, w, step, runner)?;
     let n = st.pos.len();
-    w.force[..n].fill(Vec3::zeros());
+    fill(runner, &mut w.force[..n], Vec3::zeros());
     let force = &mut *w.force;
     let dens = Dens {
         pterm: w.pterm,
@@ -256,22 +321,24 @@ pub(crate) fn forces<R: Runner>(
         step,
     };
     runner.run(&pass, &mut force[..n]);
-    to_particle_order(&mut force[..n], &mut w.bin.order[..n]);
+    // Densities and forces follow the same cycles of the permutation: one walk.
+    to_particle_order((&mut force[..n], &mut w.dens[..n]), &mut w.bin.order[..n]);
     if !st.bonds.is_empty() {
         bonds(p, st, w.force, step)?;
     }
     body(p, st, w.force);
-    for i in 0..n {
-        let f = &w.force[i];
-        if !(f.x.is_finite() && f.y.is_finite() && f.z.is_finite()) {
-            return Err(StepError::NonFinite {
-                step,
-                particle: st.id[i],
-                quantity: Quantity::Force,
-            });
+    runner.for_chunks(&w.force[..n], |start, force| {
+        for (k, f) in force.iter().enumerate() {
+            if !(f.x.is_finite() && f.y.is_finite() && f.z.is_finite()) {
+                return Err(StepError::NonFinite {
+                    step,
+                    particle: st.id[start + k],
+                    quantity: Quantity::Force,
+                });
+            }
         }
-    }
-    Ok(())
+        Ok(())
+    })
 }
 
 /// `p/d^2` and `1/d` (slot order) and the binning of one evaluation, read-only.
