@@ -7,7 +7,7 @@
 //! ```
 
 use sdpd::Config;
-use sdpd::exec::{PairPass, Runner};
+use sdpd::exec::{Chunk, PairPass, Runner};
 use sdpd::scene::Lattice;
 use std::time::Instant;
 /// A runner that adds the time spent in its passes (`.1`), and of them in the
@@ -22,6 +22,14 @@ impl<R: Runner> Runner for Timed<R> {
         if std::mem::size_of::<P::Value>() == std::mem::size_of::<sdpd::Real>() {
             self.2 += dt;
         }
+    }
+
+    fn for_chunks<D: Chunk, E: Send, F: Fn(usize, D) -> Result<(), E> + Sync>(
+        &mut self,
+        data: D,
+        f: F,
+    ) -> Result<(), E> {
+        self.0.for_chunks(data, f)
     }
 }
 fn main() {

@@ -11,6 +11,7 @@ pub mod export;
 pub mod inspect;
 pub mod keys;
 pub mod parallel;
+pub mod pool;
 pub mod progress;
 pub mod render;
 pub mod run;

@@ -11,20 +11,36 @@
 //! the thread before it until that thread has visited its top layers, and comes
 //! back over a channel. Every pair is computed once, by one thread; nothing is
 //! buffered and nothing is applied serially.
+//!
+//! The per-particle loops of the step (the integrator's two halves, the equation
+//! of state, the checks and the clearing of the accumulators) are cut into one
+//! consecutive chunk per thread ([`Runner::for_chunks`]); each item is computed
+//! from itself alone, so the cut changes no bit. The threads are those of a
+//! [`Pool`], started once per runner, so a step starts no thread.
 
-use sdpd::exec::{Handoff, PairPass, Part, Runner, Serial, Slabs, run_group};
+use crate::pool::Pool;
+use sdpd::exec::{Chunk, Handoff, PairPass, Part, Runner, Serial, Slabs, run_group};
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
+use std::sync::{Mutex, MutexGuard, PoisonError};
 
 /// Below this many particles per thread a pass runs serially: the threads would
 /// cost more than they save.
 const MIN_SLOTS_PER_THREAD: usize = 256;
 
 /// Runs pair passes on `threads` threads: the calling thread and `threads - 1`
-/// workers (1: all on the calling thread, as the serial step). A pass uses at most
-/// one thread per slab.
-#[derive(Clone, Copy, Debug)]
+/// workers of a [`Pool`] started at the first pass that uses them (1: all on the
+/// calling thread, as the serial step). A pass uses at most one thread per slab.
+#[derive(Debug)]
 pub struct Threads {
     threads: usize,
+    pool: Option<Pool>,
+}
+
+impl Clone for Threads {
+    /// A runner with as many threads (and a pool of its own, once it runs).
+    fn clone(&self) -> Self {
+        Threads::new(self.threads)
+    }
 }
 
 impl Threads {
@@ -35,12 +51,21 @@ impl Threads {
         } else {
             threads
         };
-        Threads { threads }
+        Threads {
+            threads,
+            pool: None,
+        }
     }
 
     /// The number of worker threads.
     pub fn count(&self) -> usize {
         self.threads
+    }
+
+    /// The pool, started on first use.
+    fn pool(&mut self) -> &mut Pool {
+        let workers = self.threads - 1;
+        self.pool.get_or_insert_with(|| Pool::new(workers))
     }
 }
 
@@ -89,6 +114,40 @@ impl<'a, A> Handoff<'a, A> for Relay<'a, A> {
 }
 
 impl Runner for Threads {
+    fn for_chunks<D: Chunk, E: Send, F: Fn(usize, D) -> Result<(), E> + Sync>(
+        &mut self,
+        data: D,
+        f: F,
+    ) -> Result<(), E> {
+        let n = data.items();
+        let t = self.threads.min(n / MIN_SLOTS_PER_THREAD);
+        if t <= 1 {
+            return f(0, data);
+        }
+        // Chunk g is the items g n / t .. (g + 1) n / t; results in chunk order.
+        let mut chunks = Vec::with_capacity(t);
+        let mut rest = data;
+        for g in 0..t - 1 {
+            let (start, end) = (g * n / t, (g + 1) * n / t);
+            let (chunk, more) = rest.cut(end - start);
+            chunks.push(Mutex::new(Some((start, chunk))));
+            rest = more;
+        }
+        chunks.push(Mutex::new(Some(((t - 1) * n / t, rest))));
+        let results: Vec<Mutex<Option<Result<(), E>>>> = (0..t).map(|_| Mutex::new(None)).collect();
+        self.pool().broadcast(&|g: usize| {
+            if let Some((start, chunk)) = chunks.get(g).and_then(|c| lock(c).take()) {
+                *lock(&results[g]) = Some(f(start, chunk));
+            }
+        });
+        results
+            .into_iter()
+            .map(|r| r.into_inner().unwrap_or_else(PoisonError::into_inner))
+            .find(|r| matches!(r, Some(Err(_))))
+            .flatten()
+            .unwrap_or(Ok(()))
+    }
+
     fn run<P: PairPass>(&mut self, pass: &P, acc: &mut [P::Acc]) {
         let n = acc.len();
         let slabs = Slabs::of(pass);
@@ -125,14 +184,18 @@ impl Runner for Threads {
             let next = lowest[(g + 1) % t].take().expect("each lowest layer once");
             jobs.push((cuts[g]..cuts[g + 1], own, next, Relay { give, take }));
         }
+        // Thread g takes job g (each once); threads past the groups have none.
+        let jobs: Vec<_> = jobs.into_iter().map(|j| Mutex::new(Some(j))).collect();
         let slabs = &slabs;
-        std::thread::scope(|s| {
-            let mut jobs = jobs.into_iter();
-            let (group, own, next, mut relay) = jobs.next().expect("t >= 2 groups");
-            for (group, own, next, mut relay) in jobs {
-                s.spawn(move || run_group(pass, slabs, group, own, next, &mut relay));
+        self.pool().broadcast(&|g: usize| {
+            if let Some((group, own, next, mut relay)) = jobs.get(g).and_then(|j| lock(j).take()) {
+                run_group(pass, slabs, group, own, next, &mut relay);
             }
-            run_group(pass, slabs, group, own, next, &mut relay);
         });
     }
+}
+
+/// Lock `m`, also after a panic on another thread (which the pool raises anyway).
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(PoisonError::into_inner)
 }

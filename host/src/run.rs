@@ -113,7 +113,7 @@ fn suggestion(sim: &Sim<'_>, e: &StepError) -> String {
 /// trace and a checkpoint of the last good state are written.
 pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
     let spec = job.spec;
-    let mut threads = job.threads;
+    let mut threads = job.threads.clone();
     let o = spec.output;
     let meta = Meta {
         scene_toml: job.scene_toml.to_string(),

@@ -2,9 +2,9 @@
 //! addition: every preset gives the same bits (positions, velocities, forces,
 //! densities, state hash) with 1 to 5 threads as with the serial step.
 
-use sdpd::Sim;
-use sdpd::exec::{PairPass, Runner};
+use sdpd::exec::{Chunk, PairPass, Runner};
 use sdpd::preset::{self, PRESETS};
+use sdpd::{Params, Sim, StepError};
 use sdpd_cli::HeapStore;
 use sdpd_cli::parallel::Threads;
 
@@ -91,6 +91,114 @@ fn a_large_3d_solvent_is_bit_identical_with_two_and_four_threads() {
     let serial = run("rpf-solvent", 2, None);
     for t in [2, 4] {
         assert_eq!(run("rpf-solvent", 2, Some(t)), serial, "{t} threads");
+    }
+}
+
+/// A runner that runs the pair passes serially but cuts each per-particle loop at
+/// uneven places (chunks of 1, 2, 4, ... items) and runs the chunks last first: the
+/// loops must not depend on the cut or on the order of the chunks.
+struct Scrambled;
+
+impl Runner for Scrambled {
+    fn run<P: PairPass>(&mut self, pass: &P, acc: &mut [P::Acc]) {
+        sdpd::exec::Serial.run(pass, acc);
+    }
+
+    fn for_chunks<D: Chunk, E: Send, F: Fn(usize, D) -> Result<(), E> + Sync>(
+        &mut self,
+        data: D,
+        f: F,
+    ) -> Result<(), E> {
+        let mut chunks = Vec::new();
+        let (mut rest, mut start, mut len) = (data, 0, 1);
+        while rest.items() > len {
+            let (chunk, more) = rest.cut(len);
+            chunks.push((start, chunk));
+            (rest, start, len) = (more, start + len, 2 * len);
+        }
+        chunks.push((start, rest));
+        let mut results: Vec<_> = chunks.into_iter().rev().map(|(s, c)| f(s, c)).collect();
+        results.reverse();
+        results.into_iter().find(|r| r.is_err()).unwrap_or(Ok(()))
+    }
+}
+
+#[test]
+fn per_particle_loops_give_the_same_bits_however_they_are_cut() {
+    for name in ["golden", "melt-2d", "rpf-2d"] {
+        let serial = run(name, 8, None);
+        assert!(run_by(name, 8, &mut Scrambled) == serial, "{name}");
+    }
+}
+
+/// Run `name` with a time step `scale` times its own until a step fails: the error,
+/// the step it stopped at and the state it kept.
+fn blow_up<R: Runner>(name: &str, scale: f64, runner: &mut R) -> (String, u64, (u64, Vec<u64>)) {
+    let scene = preset::find(name).expect("preset");
+    let mut store = HeapStore::new(scene.sizes().expect("sizes"));
+    let mut sim = scene.build(store.slices()).expect("build");
+    let mut cfg = *sim.params().config();
+    cfg.dt *= scale as sdpd::Real;
+    sim.set_params(Params::new(&cfg).expect("params"))
+        .expect("set_params");
+    let err: StepError = sim.run_with(2000, runner).expect_err("the run blows up");
+    (format!("{err:?}"), sim.step_count(), fingerprint(&sim))
+}
+
+#[test]
+fn a_blow_up_fails_the_same_way_for_any_thread_count_and_cut() {
+    // Steps far above the limits: the first failing particle (in particle order)
+    // is reported, whichever chunk of a loop it falls in.
+    for scale in [8.0, 40.0] {
+        let serial = blow_up("rpf-solvent", scale, &mut sdpd::exec::Serial);
+        for t in [2, 3] {
+            let threaded = blow_up("rpf-solvent", scale, &mut Threads::new(t));
+            assert_eq!(threaded.0, serial.0, "x{scale}, {t} threads");
+            assert!(
+                threaded == serial,
+                "x{scale}, {t} threads: state after the failure"
+            );
+        }
+        assert!(
+            blow_up("rpf-solvent", scale, &mut Scrambled) == serial,
+            "x{scale}, scrambled"
+        );
+    }
+}
+
+#[test]
+fn threaded_loops_visit_each_item_once_and_report_the_first_failure() {
+    let n = 5000;
+    for t in 1..=5 {
+        let mut runner = Threads::new(t);
+        let mut seen = vec![0u32; n];
+        let ok: Result<(), usize> = runner.for_chunks(&mut seen[..], |start, part| {
+            for (k, s) in part.iter_mut().enumerate() {
+                *s += (start + k) as u32 + 1;
+            }
+            Ok(())
+        });
+        assert_eq!(ok, Ok(()));
+        assert!(
+            seen.iter().enumerate().all(|(i, &s)| s == i as u32 + 1),
+            "{t} threads"
+        );
+        // Failures at items 4100 and 1234 (different chunks for t >= 2): 1234 is
+        // reported, with the items before it in its chunk done.
+        let bad = |i: usize| i == 1234 || i == 4100;
+        let ids: Vec<usize> = (0..n).collect();
+        let mut out = vec![false; n];
+        let first = runner.for_chunks((&ids[..], &mut out[..]), |_, (ids, out)| {
+            for (i, o) in ids.iter().zip(out) {
+                if bad(*i) {
+                    return Err(*i);
+                }
+                *o = true;
+            }
+            Ok(())
+        });
+        assert_eq!(first, Err(1234), "{t} threads");
+        assert!(out[..1234].iter().all(|&o| o), "{t} threads");
     }
 }
 
