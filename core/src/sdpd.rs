@@ -35,6 +35,13 @@ pub(crate) struct Work<'s> {
     pub bin: Binning<'s>,
 }
 
+impl Work<'_> {
+    /// Move the first `n` densities of [`density`] to particle order.
+    pub(crate) fn densities_to_particle_order(&mut self, n: usize) {
+        to_particle_order(&mut self.dens[..n], &mut self.bin.order[..n]);
+    }
+}
+
 /// The arrays of one binning ([`CellGrid::bin`]), to fill.
 pub(crate) struct Binning<'s> {
     pub near_x: &'s mut [f32],
@@ -195,25 +202,10 @@ fn fill<T: Copy + Send + Sync, R: Runner>(runner: &mut R, vals: &mut [T], v: T) 
     });
 }
 
-/// Bin the particles and compute densities (particle order), and `1/d` and `p/d^2`
-/// (slot order, as the force pass reads them).
-pub(crate) fn density<R: Runner>(
-    p: &Params,
-    grid: &CellGrid,
-    st: State<'_>,
-    w: &mut Work<'_>,
-    step: u64,
-    runner: &mut R,
-) -> Result<(), StepError> {
-    density_in_slots(p, grid, st, w, step, runner)?;
-    let n = st.pos.len();
-    to_particle_order(&mut w.dens[..n], &mut w.bin.order[..n]);
-    Ok(())
-}
-
 /// Bin the particles and compute densities, `1/d` and `p/d^2`, all in slot order
-/// (the order of the binning, which the force pass reads).
-fn density_in_slots<R: Runner>(
+/// (the order of the binning, which the force pass reads; the densities move to
+/// particle order with the forces, or by [`Work::densities_to_particle_order`]).
+pub(crate) fn density<R: Runner>(
     p: &Params,
     grid: &CellGrid,
     st: State<'_>,
@@ -304,7 +296,7 @@ pub(crate) fn forces<R: Runner>(
     step: u64,
     runner: &mut R,
 ) -> Result<(), StepError> {
-    density_in_slots(p, grid, st, w, step, runner)?;
+    density(p, grid, st, w, step, runner)?;
     let n = st.pos.len();
     fill(runner, &mut w.force[..n], Vec3::zeros());
     let force = &mut *w.force;

@@ -378,7 +378,9 @@ impl<'a> Sim<'a> {
     /// Recompute densities (and the cell list) for the current positions.
     pub(crate) fn refresh_density(&mut self) -> Result<(), crate::StepError> {
         let (st, mut w) = self.s.split(self.n, self.nb, Eval::CurrentScratch);
-        sdpd::density(&self.params, &self.grid, st, &mut w, self.step, &mut Serial)
+        sdpd::density(&self.params, &self.grid, st, &mut w, self.step, &mut Serial)?;
+        w.densities_to_particle_order(self.n);
+        Ok(())
     }
 
     /// The parameters.

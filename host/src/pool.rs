@@ -226,47 +226,38 @@ mod tests {
         assert_eq!(count.load(Ordering::Relaxed), 6);
     }
 
-    #[test]
-    fn a_panic_on_a_worker_is_raised_after_every_thread_finished() {
-        let mut pool = Pool::new(2);
+    /// Run a round on `workers + 1` threads in which thread `failing` panics: the
+    /// panic reaches the caller only after the other threads finished (they sleep
+    /// first), and the pool runs the next round.
+    fn panic_on(failing: usize, workers: usize) {
+        let mut pool = Pool::new(workers);
         let finished = AtomicUsize::new(0);
         let caught = panic::catch_unwind(AssertUnwindSafe(|| {
             pool.broadcast(&|i| {
-                if i == 1 {
-                    panic!("worker 1 fails");
+                if i == failing {
+                    panic!("thread {i} fails");
                 }
-                std::thread::sleep(Duration::from_millis(20));
+                // Longer than printing the panic's message and backtrace.
+                std::thread::sleep(Duration::from_millis(300));
                 finished.fetch_add(1, Ordering::Relaxed);
             })
         }));
-        assert!(caught.is_err(), "the worker's panic was lost");
-        assert_eq!(finished.load(Ordering::Relaxed), 2, "returned early");
-        // The pool still works after the failed round.
+        assert!(caught.is_err(), "the panic of thread {failing} was lost");
+        assert_eq!(finished.load(Ordering::Relaxed), workers, "returned early");
         let count = AtomicUsize::new(0);
         pool.broadcast(&|_| {
             count.fetch_add(1, Ordering::Relaxed);
         });
-        assert_eq!(count.load(Ordering::Relaxed), 3);
+        assert_eq!(count.load(Ordering::Relaxed), workers + 1);
+    }
+
+    #[test]
+    fn a_panic_on_a_worker_is_raised_after_every_thread_finished() {
+        panic_on(1, 2);
     }
 
     #[test]
     fn a_panic_on_the_caller_waits_for_the_workers() {
-        let mut pool = Pool::new(1);
-        let finished = AtomicUsize::new(0);
-        let caught = panic::catch_unwind(AssertUnwindSafe(|| {
-            pool.broadcast(&|i| {
-                if i == 0 {
-                    panic!("the caller fails");
-                }
-                std::thread::sleep(Duration::from_millis(20));
-                finished.fetch_add(1, Ordering::Relaxed);
-            })
-        }));
-        assert!(caught.is_err());
-        assert_eq!(
-            finished.load(Ordering::Relaxed),
-            1,
-            "unwound before the worker finished"
-        );
+        panic_on(0, 1);
     }
 }
