@@ -51,8 +51,10 @@ impl Shared {
     fn wait(&self, ready: impl Fn() -> bool) {
         let t = Instant::now();
         let mut spins = 0u32;
+        // No `spin_loop` hint: in a virtual machine a run of PAUSE instructions
+        // makes the hypervisor take the core away (pause-loop exiting), and the
+        // waiting thread then starts late (2-5% slower two-thread steps, measured).
         while !ready() {
-            std::hint::spin_loop();
             spins = spins.wrapping_add(1);
             if !spins.is_multiple_of(256) {
                 continue;
