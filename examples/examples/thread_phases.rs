@@ -1,6 +1,7 @@
 //! Where the step's time goes, on the 44^3 benchmark fluid (f64, noise on; `--kt 0`
 //! for none): the density and force passes and the rest of the step under the serial
-//! runner, and the two passes under `Threads::new(2)`, with the whole step.
+//! runner, and the two passes under `Threads::new(2)`, with the whole step; then 60
+//! serial and two-thread steps alternating, step against step.
 //!
 //! ```text
 //! cargo run --release -p sdpd-examples --example thread_phases [-- --kt 0]
@@ -72,5 +73,44 @@ fn main() {
                 ms(t.elapsed().as_secs_f64())
             );
         }
+        // Step against step, alternating (a busy host slows both alike): the serial
+        // step, then one on two threads, `pairs` times.
+        let pairs = 60;
+        let mut two = sdpd_cli::parallel::Threads::new(2);
+        let (mut one_t, mut two_t) = (Vec::new(), Vec::new());
+        for _ in 0..pairs {
+            let t = Instant::now();
+            sim.step().unwrap();
+            one_t.push(t.elapsed().as_secs_f64());
+            let t = Instant::now();
+            sim.step_with(&mut two).unwrap();
+            two_t.push(t.elapsed().as_secs_f64());
+        }
+        let (a, b) = (quartiles(&mut one_t), quartiles(&mut two_t));
+        println!(
+            "{pairs} alternating steps, ms per step (fastest / first quartile / median / mean):"
+        );
+        println!(
+            "  1 thread   {:.1} / {:.1} / {:.1} / {:.1}",
+            a[0], a[1], a[2], a[3]
+        );
+        println!(
+            "  2 threads  {:.1} / {:.1} / {:.1} / {:.1}",
+            b[0], b[1], b[2], b[3]
+        );
+        println!(
+            "  ratio      {:.2}x / {:.2}x / {:.2}x / {:.2}x",
+            a[0] / b[0],
+            a[1] / b[1],
+            a[2] / b[2],
+            a[3] / b[3]
+        );
     });
+}
+
+/// The fastest, first quartile, median and mean of `v` (seconds), in ms.
+fn quartiles(v: &mut [f64]) -> [f64; 4] {
+    v.sort_by(f64::total_cmp);
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    [v[0], v[v.len() / 4], v[v.len() / 2], mean].map(|x| x * 1e3)
 }
