@@ -53,7 +53,8 @@ impl Shared {
         let mut spins = 0u32;
         // No `spin_loop` hint: in a virtual machine a run of PAUSE instructions
         // makes the hypervisor take the core away (pause-loop exiting), and the
-        // waiting thread then starts late (2-5% slower two-thread steps, measured).
+        // waiting thread then starts late (two-thread steps up to 5% slower at the
+        // median, measured).
         while !ready() {
             spins = spins.wrapping_add(1);
             if !spins.is_multiple_of(256) {
