@@ -116,8 +116,8 @@ struct OutArgs {
 
 #[derive(Args, Debug, Clone, Copy)]
 struct ExecArgs {
-    /// Worker threads of the pair passes (0: one per core). The trajectory, trace and
-    /// checkpoints are bit-identical for every count.
+    /// Threads of each step: the pair passes and the per-particle loops (0: one per
+    /// core). The trajectory, trace and checkpoints are bit-identical for every count.
     #[arg(long, value_name = "N", default_value_t = 1)]
     threads: usize,
 }

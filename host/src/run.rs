@@ -51,7 +51,7 @@ pub struct Job<'s> {
     pub until: u64,
     /// Checkpoint resumed from.
     pub resumed_from: Option<String>,
-    /// Worker threads of the pair passes (the trajectory is the same for any count).
+    /// Threads of each step (the trajectory is the same for any count).
     pub threads: crate::parallel::Threads,
 }
 
