@@ -13,9 +13,9 @@ pub const GOLDEN_STEPS: u64 = 10;
 
 /// Expected `sim.state_hash()` after [`GOLDEN_STEPS`] steps, by backend name.
 pub const GOLDEN_HASHES: [(&str, u64); 3] = [
-    ("f64", 0x8d83aa8b6736138f),
-    ("f32", 0x37f31eca97638232),
-    ("micromath", 0x439d3fd693f6f366),
+    ("f64", 0xa19476269df1fbb8),
+    ("f32", 0x38e5b334db7a6023),
+    ("micromath", 0xb5c90c62eeef40e0),
 ];
 
 /// The backend the linked `sdpd` was built with: `f64` (libm), `f32` (libm) or

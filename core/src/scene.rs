@@ -2,11 +2,16 @@
 //! (2D) lattice, jitter from the seed, chains laid serpentine through the lattice,
 //! and Maxwell velocities at `kT` with zero total momentum.
 //!
-//! Lattice sites are numbered along a serpentine (boustrophedon) path: x runs
-//! forward on even rows and backward on odd ones, rows run forward in even planes
-//! and backward in odd ones, so consecutive sites are always nearest neighbours and
-//! a chain's bonds start at length `dx` (plus jitter) wherever it turns. The site
-//! number is the particle id, so a chain is a run of consecutive ids.
+//! Lattice sites are numbered along a serpentine (boustrophedon) path: z runs
+//! forward on even rows and backward on odd ones, rows (along y) run forward in even
+//! planes and backward in odd ones, and the planes follow each other along x (in 2D,
+//! with one site along z, y runs forward in even planes and backward in odd ones). So
+//! consecutive sites are always nearest neighbours and a chain's bonds start at
+//! length `dx` (plus jitter) wherever it turns. The site number is the particle id,
+//! so a chain is a run of consecutive ids. x is the slowest axis because the cell
+//! list's layers lie along x: the particles of a layer are then near each other in
+//! memory, and each thread of a multi-threaded step keeps to its own part of the
+//! arrays (measured: 4-5% faster steps on one thread and on two, `docs/performance.md`).
 
 use crate::error::CapacityError;
 use crate::noise::{NormalMethod, Stream, TAG_JITTER, TAG_MAXWELL};
@@ -165,22 +170,22 @@ impl Lattice {
 
     /// The site of serpentine number `k`.
     pub fn site(&self, k: u64) -> [u32; 3] {
-        let [nx, ny, _] = [self.n[0] as u64, self.n[1] as u64, self.n[2] as u64];
-        let plane = k / (nx * ny);
-        let within = k % (nx * ny);
-        let row = within / nx;
-        let col = within % nx;
+        let [_, ny, nz] = [self.n[0] as u64, self.n[1] as u64, self.n[2] as u64];
+        let plane = k / (ny * nz);
+        let within = k % (ny * nz);
+        let row = within / nz;
+        let col = within % nz;
         let iy = if plane.is_multiple_of(2) {
             row
         } else {
             ny - 1 - row
         };
-        let ix = if (plane * ny + row).is_multiple_of(2) {
+        let iz = if (plane * ny + row).is_multiple_of(2) {
             col
         } else {
-            nx - 1 - col
+            nz - 1 - col
         };
-        [ix as u32, iy as u32, plane as u32]
+        [plane as u32, iy as u32, iz as u32]
     }
 
     /// First site of chain `c`.
