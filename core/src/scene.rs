@@ -170,7 +170,7 @@ impl Lattice {
 
     /// The site of serpentine number `k`.
     pub fn site(&self, k: u64) -> [u32; 3] {
-        let [_, ny, nz] = [self.n[0] as u64, self.n[1] as u64, self.n[2] as u64];
+        let (ny, nz) = (self.n[1] as u64, self.n[2] as u64);
         let plane = k / (ny * nz);
         let within = k % (ny * nz);
         let row = within / nz;
@@ -334,3 +334,34 @@ impl core::fmt::Display for SetupError {
 }
 
 impl core::error::Error for SetupError {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_serpentine_visits_every_site_once_by_nearest_neighbours_with_x_slowest() {
+        for n in [[4, 5, 6], [3, 3, 3], [5, 4, 1], [2, 7, 1], [1, 3, 4]] {
+            let lat = Lattice::solvent(n, 1.0, 0.0);
+            let sites = lat.sites();
+            assert_eq!(sites, (n[0] * n[1] * n[2]) as u64);
+            let mut seen = [false; 120];
+            let mut last: Option<[u32; 3]> = None;
+            for k in 0..sites {
+                let s = lat.site(k);
+                assert!((0..3).all(|a| s[a] < n[a]), "{n:?}: site {k} = {s:?}");
+                let idx = ((s[0] * n[1] + s[1]) * n[2] + s[2]) as usize;
+                assert!(!seen[idx], "{n:?}: site {s:?} twice");
+                seen[idx] = true;
+                if let Some(p) = last {
+                    // One step along one axis: consecutive sites are nearest neighbours.
+                    let d: u32 = (0..3).map(|a| p[a].abs_diff(s[a])).sum();
+                    assert_eq!(d, 1, "{n:?}: {p:?} -> {s:?}");
+                    // x, the axis of the cell list's layers, never goes back.
+                    assert!(s[0] >= p[0], "{n:?}: x goes back at {k}");
+                }
+                last = Some(s);
+            }
+        }
+    }
+}
