@@ -101,9 +101,14 @@ try {
 
   const text = async (id) => (await page.textContent(`#${id}`)).trim();
   const stepCount = async () => Number(await text('stepcount'));
+  // The readouts are redrawn once per animation frame: a change is on show after
+  // the next two frames (the one that may have started, then a whole one).
+  const nextFrames = () =>
+    page.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))));
   const setInput = async (id, value) => {
     await page.fill(`#${id}`, String(value));
     await page.press(`#${id}`, 'Tab');
+    await nextFrames();
   };
   const pause = async () => {
     if ((await page.getAttribute('body', 'data-running')) === '1') await page.click('#run');
