@@ -7,7 +7,9 @@
 //! neighbours of a cell are distinct and each pair within the support lies in one
 //! cell and one of its 13 (3D) or 4 (2D) forward neighbours, or in the same cell.
 
+use crate::exec::Runner;
 use crate::{Real, Vec3, math};
+use core::convert::Infallible;
 
 /// The half stencil in 3D: offsets lexicographically after `(0, 0, 0)`.
 const STENCIL3: [[i32; 3]; 13] = [
@@ -105,16 +107,37 @@ impl CellGrid {
     }
 
     /// Bin particles by a stable counting sort: afterwards the particles of cell `c`
-    /// are `order[start[c]..end(c)]` in increasing index, and `near.x[k]`,
-    /// `near.y[k]`, `near.z[k]` are the coordinates of particle `order[k]` rounded
-    /// to `f32` (the cell-ordered copy the pair scans test candidates on). `near`
-    /// and `order` have one entry per particle (`pos.len()`), `start` one per cell.
-    pub fn bin(&self, pos: &[Vec3], near: NearMut<'_>, order: &mut [u32], start: &mut [u32]) {
+    /// are `order[start[c]..end(c)]` in increasing index, `slot[i]` is the slot of
+    /// particle `i` (`order[slot[i]] == i`), and `near.x[k]`, `near.y[k]`,
+    /// `near.z[k]` are the coordinates of particle `order[k]` rounded to `f32` (the
+    /// cell-ordered copy the pair scans test candidates on). `near`, `slot` and
+    /// `order` have one entry per particle (`pos.len()`) or more, `start` one per
+    /// cell. The cells of the particles and the `f32` copy are computed item by item
+    /// in `runner`'s chunks; only the counting and placing run in one piece.
+    pub fn bin<R: Runner>(
+        &self,
+        runner: &mut R,
+        pos: &[Vec3],
+        near: NearMut<'_>,
+        slot: &mut [u32],
+        order: &mut [u32],
+        start: &mut [u32],
+    ) {
+        let n = pos.len();
+        let (slot, order) = (&mut slot[..n], &mut order[..n]);
+        // Each particle's cell, in `slot` until the placing below turns it into
+        // the particle's slot.
+        let Ok(()) = runner.for_chunks(&mut *slot, |first, cells| {
+            for (k, c) in cells.iter_mut().enumerate() {
+                *c = self.cell_of(&pos[first + k]) as u32;
+            }
+            Ok::<(), Infallible>(())
+        });
         let nc = self.cells();
         let start = &mut start[..nc];
         start.fill(0);
-        for p in pos {
-            start[self.cell_of(p)] += 1;
+        for &c in slot.iter() {
+            start[c as usize] += 1;
         }
         let mut acc = 0u32;
         for s in start.iter_mut() {
@@ -124,19 +147,25 @@ impl CellGrid {
         }
         // Place in increasing index: `start[c]` walks to the end of cell c, then is
         // restored by the shift below.
-        for (i, p) in pos.iter().enumerate() {
-            let s = &mut start[self.cell_of(p)];
-            let k = *s as usize;
-            order[k] = i as u32;
-            near.x[k] = p.x as f32;
-            near.y[k] = p.y as f32;
-            near.z[k] = p.z as f32;
-            *s += 1;
+        for (i, s) in slot.iter_mut().enumerate() {
+            let at = &mut start[*s as usize];
+            order[*at as usize] = i as u32;
+            *s = *at;
+            *at += 1;
         }
         for c in (1..nc).rev() {
             start[c] = start[c - 1];
         }
         start[0] = 0;
+        let order = &*order;
+        let near = (&mut near.x[..n], (&mut near.y[..n], &mut near.z[..n]));
+        let Ok(()) = runner.for_chunks(near, |first, (x, (y, z))| {
+            for (k, ((x, y), z)) in x.iter_mut().zip(y).zip(z).enumerate() {
+                let p = &pos[order[first + k] as usize];
+                (*x, *y, *z) = (p.x as f32, p.y as f32, p.z as f32);
+            }
+            Ok::<(), Infallible>(())
+        });
     }
 
     /// Visit every pair `(i, j)` with `|r_ij| < cutoff` once, as

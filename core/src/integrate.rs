@@ -11,8 +11,9 @@
 //! `lambda = 1/2` is velocity Verlet with the velocity-dependent forces evaluated at
 //! the half-step velocity. The noise of step `n` is keyed by `n` (the step being
 //! computed), time is `t = step * dt` with an integer step counter. The new state
-//! is computed into the spare buffers and swapped in only when every check passed,
-//! so a failed step leaves the last good state in place.
+//! is computed into the spare buffers (the new forces in the slots of the step's
+//! binning) and moved in only when every check passed, so a failed step leaves the
+//! last good state in place.
 
 use crate::cells::wrap_coord;
 use crate::error::{Quantity, StepError};
@@ -68,12 +69,12 @@ impl Sim<'_> {
             let limit2 = limit * limit;
             let s = &mut self.s;
             let (vel, force, force_next) = (&*s.vel, &*s.force, &*s.force_next);
-            let (kind, id) = (&*s.kind, &*s.id);
+            let (kind, id, slot) = (&*s.kind, &*s.id, &*s.slot);
             runner.for_chunks(&mut s.vel_next[..n], |start, vel_next| {
                 for (k, vo) in vel_next.iter_mut().enumerate() {
                     let i = start + k;
                     let h = 0.5 * dt * inv_m[kind[i] as usize];
-                    let v = vel[i] + (force[i] + force_next[i]) * h;
+                    let v = vel[i] + (force[i] + force_next[slot[i] as usize]) * h;
                     let v2 = v.norm_squared();
                     if !v2.is_finite() {
                         return Err(StepError::NonFinite {
@@ -98,9 +99,9 @@ impl Sim<'_> {
         match res {
             Ok(()) => {
                 let s = &mut self.s;
+                sdpd::gather(runner, &s.force_next[..n], &s.slot[..n], &mut s.force[..n]);
                 core::mem::swap(&mut s.pos, &mut s.pos_next);
                 core::mem::swap(&mut s.vel, &mut s.vel_next);
-                core::mem::swap(&mut s.force, &mut s.force_next);
                 self.step = next;
                 Ok(())
             }

@@ -25,8 +25,10 @@ use crate::fene::Bond;
 use crate::noise::{NoiseVariant, Shape, StepKey, TAG_PAIR};
 use crate::params::{BodyForce, Params};
 use crate::{Real, Vec3, math};
+use core::convert::Infallible;
 
-/// Mutable per-particle work arrays of one force evaluation.
+/// Mutable per-particle work arrays of one force evaluation: the forces in slot
+/// order, the densities in particle order, `1/d` and `p/d^2` in slot order.
 pub(crate) struct Work<'s> {
     pub force: &'s mut [Vec3],
     pub dens: &'s mut [Real],
@@ -35,19 +37,13 @@ pub(crate) struct Work<'s> {
     pub bin: Binning<'s>,
 }
 
-impl Work<'_> {
-    /// Move the first `n` densities of [`density`] to particle order.
-    pub(crate) fn densities_to_particle_order(&mut self, n: usize) {
-        to_particle_order(&mut self.dens[..n], &mut self.bin.order[..n]);
-    }
-}
-
 /// The arrays of one binning ([`CellGrid::bin`]), to fill.
 pub(crate) struct Binning<'s> {
     pub near_x: &'s mut [f32],
     pub near_y: &'s mut [f32],
     pub near_z: &'s mut [f32],
     pub order: &'s mut [u32],
+    pub slot: &'s mut [u32],
     pub cell_start: &'s mut [u32],
 }
 
@@ -132,79 +128,32 @@ fn first_slot(grid: &CellGrid, bins: &Bins<'_>, n: usize, c: usize) -> usize {
     }
 }
 
-/// Values in slot order that [`to_particle_order`] moves: a slice, or a pair of
-/// slices moved together.
-trait Permute {
-    /// The value of one slot.
-    type Item: Copy;
-    /// The value of slot `k`.
-    fn at(&self, k: usize) -> Self::Item;
-    /// Put `carry` into slot `k`, and the value it held into `carry`.
-    fn swap(&mut self, k: usize, carry: &mut Self::Item);
-}
-
-impl<T: Copy> Permute for &mut [T] {
-    type Item = T;
-    fn at(&self, k: usize) -> T {
-        self[k]
-    }
-    fn swap(&mut self, k: usize, carry: &mut T) {
-        core::mem::swap(&mut self[k], carry);
-    }
-}
-
-impl<A: Permute, B: Permute> Permute for (A, B) {
-    type Item = (A::Item, B::Item);
-    fn at(&self, k: usize) -> Self::Item {
-        (self.0.at(k), self.1.at(k))
-    }
-    fn swap(&mut self, k: usize, carry: &mut Self::Item) {
-        self.0.swap(k, &mut carry.0);
-        self.1.swap(k, &mut carry.1);
-    }
-}
-
-/// Move `vals` from slot order to particle order in place: `vals[order[k]]`
-/// becomes the old `vals[k]`. The top bit of each `order` entry marks a visited
-/// slot while the cycles are followed, and is cleared again (particle indices are
-/// below 2^31: [`crate::Builder::add_particle`] stops at
-/// [`crate::storage::MAX_PARTICLES`]).
-fn to_particle_order<S: Permute>(mut vals: S, order: &mut [u32]) {
-    const SEEN: u32 = 1 << 31;
-    let n = order.len();
-    for k in 0..n {
-        if order[k] & SEEN != 0 {
-            continue;
+/// Move values from slot order to particle order: `to[i] = from[slot[i]]`, in
+/// `runner`'s chunks of `to` (each item a copy).
+pub(crate) fn gather<T: Copy + Send + Sync, R: Runner>(
+    runner: &mut R,
+    from: &[T],
+    slot: &[u32],
+    to: &mut [T],
+) {
+    let Ok(()) = runner.for_chunks(to, |first, part| {
+        for (k, t) in part.iter_mut().enumerate() {
+            *t = from[slot[first + k] as usize];
         }
-        // Follow the cycle k -> order[k] -> ...: carry the value leaving each slot.
-        let mut carry = vals.at(k);
-        let mut at = k;
-        loop {
-            let to = (order[at] & !SEEN) as usize;
-            order[at] |= SEEN;
-            vals.swap(to, &mut carry);
-            at = to;
-            if order[at] & SEEN != 0 {
-                break;
-            }
-        }
-    }
-    for o in order.iter_mut() {
-        *o &= !SEEN;
-    }
+        Ok::<(), Infallible>(())
+    });
 }
 
 /// Set every value of `vals` to `v`.
 fn fill<T: Copy + Send + Sync, R: Runner>(runner: &mut R, vals: &mut [T], v: T) {
     let Ok(()) = runner.for_chunks(vals, |_, part| {
         part.fill(v);
-        Ok::<(), core::convert::Infallible>(())
+        Ok::<(), Infallible>(())
     });
 }
 
-/// Bin the particles and compute densities, `1/d` and `p/d^2`, all in slot order
-/// (the order of the binning, which the force pass reads; the densities move to
-/// particle order with the forces, or by [`Work::densities_to_particle_order`]).
+/// Bin the particles and compute densities (in particle order), `1/d` and `p/d^2`
+/// (in slot order: the order of the binning, which the force pass reads).
 pub(crate) fn density<R: Runner>(
     p: &Params,
     grid: &CellGrid,
@@ -219,23 +168,32 @@ pub(crate) fn density<R: Runner>(
         y: w.bin.near_y,
         z: w.bin.near_z,
     };
-    grid.bin(st.pos, near, w.bin.order, w.bin.cell_start);
-    let dens = &mut w.dens[..n];
-    fill(runner, dens, p.kernel().w(0.0));
+    grid.bin(
+        runner,
+        st.pos,
+        near,
+        w.bin.slot,
+        w.bin.order,
+        w.bin.cell_start,
+    );
+    // The sums accumulate in `pterm`, slot by slot, which then receives p/d^2.
+    let sums = &mut w.pterm[..n];
+    fill(runner, sums, p.kernel().w(0.0));
     let pass = DensityPass {
         p,
         grid,
         pos: st.pos,
         bins: w.bin.bins(n),
     };
-    runner.run(&pass, dens);
+    runner.run(&pass, sums);
+    let (order, slot) = (&*w.bin.order, &*w.bin.slot);
+    gather(runner, sums, slot, &mut w.dens[..n]);
     let cfg = p.config();
-    let (slot_dens, order) = (&*dens, &*w.bin.order);
     let out = (&mut w.inv_d[..n], &mut w.pterm[..n]);
-    let bad = runner.for_chunks(out, |start, (inv_d, pterm)| {
+    let bad = runner.for_chunks(out, |first, (inv_d, pterm)| {
         for (k, (io, po)) in inv_d.iter_mut().zip(pterm).enumerate() {
-            let d = slot_dens[start + k];
-            let i = order[start + k] as usize;
+            let d = *po;
+            let i = order[first + k] as usize;
             let inv = 1.0 / d;
             let pr = cfg.eos.pressure(cfg.masses[st.kind[i] as usize] * d);
             *io = inv;
@@ -248,35 +206,23 @@ pub(crate) fn density<R: Runner>(
     });
     if bad.is_err() {
         // Report the first particle, in particle order, that fails.
-        let mut first: Option<(u32, StepError)> = None;
-        for k in 0..n {
-            let (d, i) = (dens[k], w.bin.order[k]);
+        for (i, &d) in w.dens[..n].iter().enumerate() {
             let inv = 1.0 / d;
-            let pr = cfg
-                .eos
-                .pressure(cfg.masses[st.kind[i as usize] as usize] * d);
-            let particle = st.id[i as usize];
-            let e = if !d.is_finite() || (d > 0.0 && !(pr * inv * inv).is_finite()) {
-                StepError::NonFinite {
+            let pr = cfg.eos.pressure(cfg.masses[st.kind[i] as usize] * d);
+            let particle = st.id[i];
+            if !d.is_finite() || (d > 0.0 && !(pr * inv * inv).is_finite()) {
+                return Err(StepError::NonFinite {
                     step,
                     particle,
                     quantity: Quantity::Density,
-                }
+                });
             } else if d <= 0.0 {
-                StepError::DensityNotPositive {
+                return Err(StepError::DensityNotPositive {
                     step,
                     particle,
                     value: d as f64,
-                }
-            } else {
-                continue;
-            };
-            if first.is_none_or(|(j, _)| i < j) {
-                first = Some((i, e));
+                });
             }
-        }
-        if let Some((_, e)) = first {
-            return Err(e);
         }
     }
     Ok(())
@@ -287,7 +233,10 @@ const MORRIS: u8 = 0;
 const ER: u8 = 1;
 const CENTRAL: u8 = 2;
 
-/// Compute densities and all forces at `step` for the state `st`.
+/// Compute densities and all forces at `step` for the state `st`. The forces are
+/// left in `w.force` in slot order (the pair sums, then the bonds and the body
+/// force, as each particle would receive them in its own order); [`gather`] with
+/// `w.bin.slot` moves them to particle order.
 pub(crate) fn forces<R: Runner>(
     p: &Params,
     grid: &CellGrid,
@@ -313,24 +262,30 @@ pub(crate) fn forces<R: Runner>(
         step,
     };
     runner.run(&pass, &mut force[..n]);
-    // Densities and forces follow the same cycles of the permutation: one walk.
-    to_particle_order((&mut force[..n], &mut w.dens[..n]), &mut w.bin.order[..n]);
+    let (order, slot) = (&w.bin.order[..n], &w.bin.slot[..n]);
     if !st.bonds.is_empty() {
-        bonds(p, st, w.force, step)?;
+        bonds(p, st, force, slot, step)?;
     }
-    body(p, st, w.force);
-    runner.for_chunks(&w.force[..n], |start, force| {
-        for (k, f) in force.iter().enumerate() {
-            if !(f.x.is_finite() && f.y.is_finite() && f.z.is_finite()) {
-                return Err(StepError::NonFinite {
-                    step,
-                    particle: st.id[start + k],
-                    quantity: Quantity::Force,
-                });
-            }
+    body(p, st, force, order);
+    let finite = |f: &Vec3| f.x.is_finite() && f.y.is_finite() && f.z.is_finite();
+    let bad = runner.for_chunks(&force[..n], |_, part| {
+        if part.iter().all(finite) {
+            Ok(())
+        } else {
+            Err(())
         }
-        Ok(())
-    })
+    });
+    if bad.is_err() {
+        // Report the first particle, in particle order, that fails.
+        if let Some(i) = (0..n).find(|&i| !finite(&force[slot[i] as usize])) {
+            return Err(StepError::NonFinite {
+                step,
+                particle: st.id[i],
+                quantity: Quantity::Force,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// `p/d^2` and `1/d` (slot order) and the binning of one evaluation, read-only.
@@ -524,10 +479,17 @@ fn pairs<
     });
 }
 
-fn bonds(p: &Params, st: State<'_>, force: &mut [Vec3], step: u64) -> Result<(), StepError> {
+/// Add the bond forces to `force` (slot order, `slot` the slot of each particle).
+fn bonds(
+    p: &Params,
+    st: State<'_>,
+    force: &mut [Vec3],
+    slot: &[u32],
+    step: u64,
+) -> Result<(), StepError> {
     bond_forces(p, st, step, |a, c, _, f| {
-        force[a] += *f;
-        force[c] -= *f;
+        force[slot[a] as usize] += *f;
+        force[slot[c] as usize] -= *f;
     })
 }
 
@@ -560,18 +522,20 @@ pub(crate) fn bond_forces<S: FnMut(usize, usize, &Vec3, &Vec3)>(
     Ok(())
 }
 
-fn body(p: &Params, st: State<'_>, force: &mut [Vec3]) {
+/// Add the body force to `force` (slot order, `order` the particle of each slot).
+fn body(p: &Params, st: State<'_>, force: &mut [Vec3], order: &[u32]) {
     let cfg = p.config();
+    let slots = force.iter_mut().zip(order).map(|(f, &i)| (f, i as usize));
     match cfg.body {
         BodyForce::None => {}
         BodyForce::Constant(g) => {
-            for (i, f) in force[..st.pos.len()].iter_mut().enumerate() {
+            for (f, i) in slots {
                 *f += g * cfg.masses[st.kind[i] as usize];
             }
         }
         BodyForce::ReversePoiseuille { g } => {
             let half = 0.5 * cfg.box_len[1];
-            for (i, f) in force[..st.pos.len()].iter_mut().enumerate() {
+            for (f, i) in slots {
                 let mg = g * cfg.masses[st.kind[i] as usize];
                 f.x += if st.pos[i].y < half { mg } else { -mg };
             }

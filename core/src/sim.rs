@@ -338,7 +338,15 @@ pub struct Sim<'a> {
 impl<'a> Sim<'a> {
     fn initial_forces(&mut self) -> Result<(), crate::StepError> {
         let (st, mut w) = self.s.split(self.n, self.nb, Eval::Current);
-        sdpd::forces(&self.params, &self.grid, st, &mut w, self.step, &mut Serial)
+        sdpd::forces(&self.params, &self.grid, st, &mut w, self.step, &mut Serial)?;
+        let (n, s) = (self.n, &mut self.s);
+        sdpd::gather(
+            &mut Serial,
+            &s.force_next[..n],
+            &s.slot[..n],
+            &mut s.force[..n],
+        );
+        Ok(())
     }
 
     fn current(&self) -> State<'_> {
@@ -377,10 +385,8 @@ impl<'a> Sim<'a> {
 
     /// Recompute densities (and the cell list) for the current positions.
     pub(crate) fn refresh_density(&mut self) -> Result<(), crate::StepError> {
-        let (st, mut w) = self.s.split(self.n, self.nb, Eval::CurrentScratch);
-        sdpd::density(&self.params, &self.grid, st, &mut w, self.step, &mut Serial)?;
-        w.densities_to_particle_order(self.n);
-        Ok(())
+        let (st, mut w) = self.s.split(self.n, self.nb, Eval::Current);
+        sdpd::density(&self.params, &self.grid, st, &mut w, self.step, &mut Serial)
     }
 
     /// The parameters.

@@ -5,8 +5,8 @@
 //! capacity. Per particle it holds id, kind, two positions, two velocities and two
 //! forces (the current state and the one being computed, swapped when a step
 //! succeeds, so a failed step leaves the last good state), number density, `1/d`,
-//! `p/d^2`, its `f32` position in cell order and a slot of the cell order: 189
-//! bytes in f64, 105 in f32.
+//! `p/d^2`, its `f32` position in cell order, a slot of the cell order and its own
+//! slot there: 193 bytes in f64, 109 in f32.
 
 use crate::fene::Bond;
 use crate::sdpd::{Binning, State, Work};
@@ -44,9 +44,8 @@ impl Sizes {
     }
 }
 
-/// The most particles a simulation holds, `2^31 - 1`: the passes mark slots in the
-/// top bit of a `u32` cell-order entry while they reorder their results.
-pub const MAX_PARTICLES: usize = (1 << 31) - 1;
+/// The most particles a simulation holds: particle indices and slots are `u32`.
+pub const MAX_PARTICLES: usize = u32::MAX as usize;
 
 /// Storage bytes per particle.
 pub const BYTES_PER_PARTICLE: usize = 4
@@ -54,7 +53,7 @@ pub const BYTES_PER_PARTICLE: usize = 4
     + 6 * core::mem::size_of::<Vec3>()
     + 3 * core::mem::size_of::<Real>()
     + 3 * core::mem::size_of::<f32>()
-    + 4;
+    + 2 * 4;
 
 /// Storage the caller hands in. Every per-particle slice has the same length, the
 /// particle capacity.
@@ -76,21 +75,23 @@ pub struct Slices<'a> {
     pub near_x: &'a mut [f32],
     pub near_y: &'a mut [f32],
     pub near_z: &'a mut [f32],
+    /// The particle in each slot of the cell order of the last binning.
     pub order: &'a mut [u32],
+    /// The slot of each particle in that order (`order[slot[i]] == i`).
+    pub slot: &'a mut [u32],
     /// One entry per cell.
     pub cell_start: &'a mut [u32],
     pub bonds: &'a mut [Bond],
     pub chains: &'a mut [Chain],
 }
 
-/// Which state a force evaluation reads and where its forces go.
+/// Which state a force evaluation reads. Its forces go to `force_next`, in the
+/// slots of its binning ([`crate::sdpd::forces`]).
 #[derive(Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Eval {
-    /// The current state, forces into `force`.
+    /// The current state.
     Current,
-    /// The current state, forces into the spare `force_next`.
-    CurrentScratch,
-    /// The candidate state (`pos_next`, `vel_next`), forces into `force_next`.
+    /// The candidate state (`pos_next`, `vel_next`).
     Next,
 }
 
@@ -100,11 +101,7 @@ impl Slices<'_> {
     pub(crate) fn split(&mut self, n: usize, nb: usize, which: Eval) -> (State<'_>, Work<'_>) {
         let (pos, vel) = match which {
             Eval::Next => (&self.pos_next[..n], &self.vel_next[..n]),
-            _ => (&self.pos[..n], &self.vel[..n]),
-        };
-        let force = match which {
-            Eval::Current => &mut *self.force,
-            _ => &mut *self.force_next,
+            Eval::Current => (&self.pos[..n], &self.vel[..n]),
         };
         let st = State {
             id: &self.id[..n],
@@ -114,7 +111,7 @@ impl Slices<'_> {
             bonds: &self.bonds[..nb],
         };
         let w = Work {
-            force,
+            force: self.force_next,
             dens: self.dens,
             inv_d: self.inv_d,
             pterm: self.pterm,
@@ -123,6 +120,7 @@ impl Slices<'_> {
                 near_y: self.near_y,
                 near_z: self.near_z,
                 order: self.order,
+                slot: self.slot,
                 cell_start: self.cell_start,
             },
         };
@@ -157,6 +155,7 @@ impl Slices<'_> {
             ("near_y", self.near_y.len()),
             ("near_z", self.near_z.len()),
             ("order", self.order.len()),
+            ("slot", self.slot.len()),
         ];
         lens.into_iter().find(|&(_, l)| l != n)
     }
@@ -178,6 +177,7 @@ pub struct Owned<const N: usize, const C: usize, const B: usize, const K: usize>
     pterm: [Real; N],
     near: [[f32; N]; 3],
     order: [u32; N],
+    slot: [u32; N],
     cell_start: [u32; C],
     bonds: [Bond; B],
     chains: [Chain; K],
@@ -203,6 +203,7 @@ impl<const N: usize, const C: usize, const B: usize, const K: usize> Owned<N, C,
             pterm: [0.0; N],
             near: [[0.0; N]; 3],
             order: [0; N],
+            slot: [0; N],
             cell_start: [0; C],
             bonds: [Bond { a: 0, b: 0 }; B],
             chains: [Chain { first: 0, len: 0 }; K],
@@ -231,6 +232,7 @@ impl<const N: usize, const C: usize, const B: usize, const K: usize> Owned<N, C,
             near_y,
             near_z,
             order: &mut self.order,
+            slot: &mut self.slot,
             cell_start: &mut self.cell_start,
             bonds: &mut self.bonds,
             chains: &mut self.chains,

@@ -12,8 +12,9 @@
 //! back over a channel. Every pair is computed once, by one thread; nothing is
 //! buffered and nothing is applied serially.
 //!
-//! The per-particle loops of the step (the integrator's two halves, the equation
-//! of state, the checks and the clearing of the accumulators) are cut into one
+//! The per-particle loops of the step (the integrator's two halves, the cells and
+//! the `f32` copy of the binning, the equation of state, the gathers into particle
+//! order, the checks and the clearing of the accumulators) are cut into one
 //! consecutive chunk per thread ([`Runner::for_chunks`]); each item is computed
 //! from itself alone, so the cut changes no bit. The threads are those of a
 //! [`Pool`], started once per runner, so a step starts no thread.

@@ -3,6 +3,7 @@
 
 use proptest::prelude::*;
 use sdpd::cells::{Bins, CellGrid, Near, NearMut, min_image};
+use sdpd::exec::Serial;
 use sdpd::{Real, Vec3};
 
 fn brute(pos: &[Vec3], len: &[Real; 3], rc: Real) -> Vec<(usize, usize, Vec3)> {
@@ -32,18 +33,36 @@ fn bins<'a>(near: &'a [Vec<f32>; 3], order: &'a [u32], start: &'a [u32]) -> Bins
     }
 }
 
-fn check(dim: u8, len: [Real; 3], rc: Real, pos: &[Vec3]) {
-    let grid = CellGrid::new(dim, len, rc);
+/// The arrays of one serial binning of `pos` on `grid`.
+fn bin(grid: &CellGrid, pos: &[Vec3]) -> ([Vec<f32>; 3], Vec<u32>, Vec<u32>, Vec<u32>) {
     let n = pos.len();
     let mut near = [vec![0.0f32; n], vec![0.0f32; n], vec![0.0f32; n]];
-    let mut order = vec![0u32; n];
+    let (mut order, mut slot) = (vec![0u32; n], vec![0u32; n]);
     let mut start = vec![0u32; grid.cells()];
-    grid.bin(pos, near_mut(&mut near), &mut order, &mut start);
+    let near_mut = near_mut(&mut near);
+    grid.bin(
+        &mut Serial,
+        pos,
+        near_mut,
+        &mut slot,
+        &mut order,
+        &mut start,
+    );
+    (near, order, slot, start)
+}
+
+fn check(dim: u8, len: [Real; 3], rc: Real, pos: &[Vec3]) {
+    let grid = CellGrid::new(dim, len, rc);
+    let (near, order, slot, start) = bin(&grid, pos);
     let cell_of: Vec<usize> = pos.iter().map(|p| grid.cell_of(p)).collect();
     // Binning is a stable counting sort: cells in order, particles increasing.
     for w in order.windows(2) {
         let (a, b) = (w[0] as usize, w[1] as usize);
         assert!(cell_of[a] < cell_of[b] || (cell_of[a] == cell_of[b] && a < b));
+    }
+    // Each particle's slot is the inverse of the order.
+    for (i, &k) in slot.iter().enumerate() {
+        assert_eq!(order[k as usize] as usize, i);
     }
     let mut found = Vec::new();
     // The f32 copy is the position of each slot, in cell order.
@@ -170,10 +189,7 @@ fn pairs_at_the_cutoff_are_decided_by_the_exact_test() {
     }
     let grid = CellGrid::new(3, len, rc);
     let n = pos.len();
-    let mut near = [vec![0.0f32; n], vec![0.0f32; n], vec![0.0f32; n]];
-    let mut order = vec![0u32; n];
-    let mut start = vec![0u32; grid.cells()];
-    grid.bin(&pos, near_mut(&mut near), &mut order, &mut start);
+    let (near, order, _, start) = bin(&grid, &pos);
     let bins = bins(&near, &order, &start);
     let mut found = Vec::new();
     grid.for_each_pair(&pos, bins, rc, |i, j, r, r2| {
@@ -259,10 +275,7 @@ fn a_pair_reaches_only_its_first_cells_layer_and_the_next() {
         let per = nc / layers;
         let n = 60 * nc;
         let pos = scatter(dim, len, n, &mut uniform);
-        let mut near = [vec![0.0f32; n], vec![0.0f32; n], vec![0.0f32; n]];
-        let mut order = vec![0u32; n];
-        let mut start = vec![0u32; nc];
-        grid.bin(&pos, near_mut(&mut near), &mut order, &mut start);
+        let (near, order, _, start) = bin(&grid, &pos);
         let cell = slot_cells(&start, n);
         let bins = bins(&near, &order, &start);
         let mut seen = vec![[false; 2]; layers];

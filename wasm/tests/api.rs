@@ -18,6 +18,7 @@ fn direct_hash(name: &str, steps: u64) -> u64 {
     let mut r: Vec<Vec<Real>> = (0..3).map(|_| vec![0.0; n]).collect();
     let mut near: Vec<Vec<f32>> = (0..3).map(|_| vec![0.0f32; n]).collect();
     let mut order = vec![0u32; n];
+    let mut slot = vec![0u32; n];
     let mut cell_start = vec![0u32; sz.cells];
     let mut bonds = vec![Bond::default(); sz.bonds];
     let mut chains = vec![Chain::default(); sz.chains];
@@ -46,6 +47,7 @@ fn direct_hash(name: &str, steps: u64) -> u64 {
         near_y,
         near_z,
         order: &mut order,
+        slot: &mut slot,
         cell_start: &mut cell_start,
         bonds: &mut bonds,
         chains: &mut chains,
