@@ -3,8 +3,9 @@
 //!
 //! The engine works on [`Slices`] only, so its code is not monomorphised per
 //! capacity. Per particle it holds id, kind, two positions, two velocities and two
-//! forces (the current state and the one being computed, swapped when a step
-//! succeeds, so a failed step leaves the last good state), number density, `1/d`,
+//! forces (the current state and the one being computed: positions and velocities
+//! are swapped when a step succeeds, the new forces, computed in cell order, are
+//! copied in then; so a failed step leaves the last good state), number density, `1/d`,
 //! `p/d^2`, its `f32` position in cell order, a slot of the cell order and its own
 //! slot there: 193 bytes in f64, 109 in f32.
 
