@@ -21,18 +21,18 @@
 //! [`Serial`] keeps that order by visiting the top layer of the last slab first
 //! (its pairs reach into the lowest layer of the first slab), then the slabs from the
 //! last down, each from its top down, with the top layer of the slab below just
-//! before each lowest layer. Slabs can run side by side: a group of consecutive slabs
-//! touches only its own slots and the lowest layer of the next group, which it fills
-//! first (the top layer of its last slab comes first) while the next group fills
-//! that layer last (its lowest layer comes last). So [`run_group`] lends the next
-//! group's lowest layer while it visits its top layer, hands it on, and takes its
-//! own lowest layer back before it visits it: every pair is computed once, by one
-//! thread, and the thread count changes who computes a pair, never the order of an
+//! before each lowest layer. But the order needs much less: each slab's pairs are
+//! two tasks, its top layer ([`run_top`], which also adds shares to the lowest layer
+//! of the next slab) and its other layers from the top down ([`run_rest`]), and the
+//! order holds if the top of each slab runs before the rest of that slab and of the
+//! next one. The tops of different slabs touch different slots, and so do the rests,
+//! so a runner may hand the tasks out in any order that keeps that rule, to any
+//! thread, as they come free: every pair is computed once, by one thread, and the
+//! thread count and the schedule change who computes a pair, never the order of an
 //! addition.
 //!
 //! The core has only [`Serial`] (it has no threads); the host's multi-threaded
-//! runner gives each thread a group of slabs, handing the lowest layers between
-//! threads.
+//! runner hands the slab tasks to its threads as they come free.
 //!
 //! The step's per-particle loops go through the runner too
 //! ([`Runner::for_chunks`]): each item of such a loop is computed from that item
@@ -177,25 +177,48 @@ impl Slabs {
         self.layers_of(k).start * self.per_layer
     }
 
-    /// The layers of the slabs `group` in the order [`run_group`] visits them: the
-    /// top layer of the last slab, then the slabs from the last down, each from its
-    /// top down, the top layer of the slab below just before the lowest layer.
-    pub fn order(&self, group: Range<usize>) -> impl Iterator<Item = usize> + '_ {
-        let (first, last) = (group.start, group.end - 1);
+    /// All layers in the order [`Serial`] visits them: the top layer of the last
+    /// slab, then the slabs from the last down, each from its top down, the top layer
+    /// of the slab below just before the lowest layer.
+    pub fn order(&self) -> impl Iterator<Item = usize> + '_ {
         let top = move |k: usize| self.layers_of(k).end - 1;
         // A slab of one layer (a grid of one layer) is its own top and lowest layer.
         let lowest = move |k: usize| {
             let layers = self.layers_of(k);
             (layers.len() > 1).then_some(layers.start)
         };
-        core::iter::once(top(last)).chain(group.rev().flat_map(move |k| {
+        core::iter::once(top(self.count - 1)).chain((0..self.count).rev().flat_map(move |k| {
             let layers = self.layers_of(k);
-            let below = if k > first { Some(top(k - 1)) } else { None };
+            let below = if k > 0 { Some(top(k - 1)) } else { None };
             (layers.start + 1..layers.end - 1)
                 .rev()
                 .chain(below)
                 .chain(lowest(k))
         }))
+    }
+
+    /// `acc` (one accumulator per slot of `pass`) cut into the parts of each slab in
+    /// turn: the slots of its lowest layer, then the rest of its slots (the parts
+    /// [`run_top`] and [`run_rest`] take).
+    pub fn parts<'a, P: PairPass, A>(
+        &self,
+        pass: &'a P,
+        acc: &'a mut [A],
+    ) -> impl Iterator<Item = (Part<'a, A>, Part<'a, A>)> + 'a {
+        let slabs = *self;
+        let (mut tail, mut at, mut k) = (acc, 0, 0);
+        core::iter::from_fn(move || {
+            if k == slabs.count {
+                return None;
+            }
+            let h = pass.first_slot(slabs.past_lowest(k));
+            let end = pass.first_slot(slabs.first_cell(k + 1));
+            let (low, more) = core::mem::take(&mut tail).split_at_mut(h - at);
+            let (up, more) = more.split_at_mut(end - h);
+            let parts = (Part::new(at, low), Part::new(h, up));
+            (tail, at, k) = (more, end, k + 1);
+            Some(parts)
+        })
     }
 
     /// The first cell past the lowest layer of slab `k`.
@@ -218,61 +241,66 @@ impl<'a, A> Part<'a, A> {
     }
 }
 
-/// How a group passes the lowest layer of the next group on, and gets its own.
-pub trait Handoff<'a, A> {
-    /// Hand on the next group's lowest layer: this group has added its shares.
-    fn give(&mut self, part: Part<'a, A>);
-    /// The lowest layer of this group, once the group before has added its shares.
-    fn take(&mut self) -> Part<'a, A>;
-}
-
-/// Run the pairs of the slabs `group` in the order of the module documentation:
-/// `own` holds the group's slots but the lowest layer's, `next` the lowest layer of
-/// the slab after the group (cyclically). The top layer of the group's last slab
-/// first (its shares reach into `next`), then `next` is handed on; then the slabs
-/// from the last down, each from its top down, the top layer of the slab below
-/// visited just before the lowest layer it fills first; the group's lowest layer
-/// (taken from `handoff`) last.
-pub fn run_group<'a, P: PairPass, H: Handoff<'a, P::Acc>>(
+/// Visit the pairs of layer `x`, adding their shares to `one` and `two`, which
+/// together hold every slot the layer reaches; the first particle of a pair is
+/// looked for in `one` first.
+fn visit_layer<P: PairPass>(
     pass: &P,
     slabs: &Slabs,
-    group: Range<usize>,
-    own: Part<'_, P::Acc>,
-    next: Part<'a, P::Acc>,
-    handoff: &mut H,
+    x: usize,
+    one: &mut Part<'_, P::Acc>,
+    two: &mut Part<'_, P::Acc>,
 ) {
-    let lowest_layer = slabs.layers_of(group.start).start;
-    let order = slabs.order(group);
-    // The slots outside `own` that the layer being visited reaches: `next` for the
-    // first layer, none in between, the group's lowest layer for the last.
-    let mut other = next;
-    for (i, x) in order.enumerate() {
-        if i == 1 {
-            handoff.give(core::mem::replace(&mut other, Part::new(0, &mut [])));
+    let (s1, one) = (one.start, &mut *one.acc);
+    let (s2, two) = (two.start, &mut *two.acc);
+    // One unsigned compare per share: below `s1` wraps to a huge index.
+    pass.visit(slabs.cells_of(x), |a, b, v| {
+        match one.get_mut(a.wrapping_sub(s1)) {
+            Some(x) => P::add_first(x, v),
+            None => P::add_first(&mut two[a - s2], v),
         }
-        let lowest = x == lowest_layer && i > 0;
-        if lowest {
-            other = handoff.take();
+        match one.get_mut(b.wrapping_sub(s1)) {
+            Some(x) => P::add_second(x, v),
+            None => P::add_second(&mut two[b - s2], v),
         }
-        let (mut s1, mut one) = (own.start, &mut *own.acc);
-        let (mut s2, mut two) = (other.start, &mut *other.acc);
-        if lowest {
-            // The first particle of each pair is in the lowest layer: look there first.
-            core::mem::swap(&mut s1, &mut s2);
-            core::mem::swap(&mut one, &mut two);
-        }
-        // One unsigned compare per share: below `s1` wraps to a huge index.
-        pass.visit(slabs.cells_of(x), |a, b, v| {
-            match one.get_mut(a.wrapping_sub(s1)) {
-                Some(x) => P::add_first(x, v),
-                None => P::add_first(&mut two[a - s2], v),
-            }
-            match one.get_mut(b.wrapping_sub(s1)) {
-                Some(x) => P::add_second(x, v),
-                None => P::add_second(&mut two[b - s2], v),
-            }
-        });
+    });
+}
+
+/// The first of the two tasks of slab `k` (of two slabs or more): the pairs of its
+/// top layer. `upper` holds the slab's slots past its lowest layer, `next` the
+/// lowest layer of slab `k + 1` (cyclically), whose slots get these shares first.
+///
+/// With [`run_rest`], the tasks of all slabs add every share of the pass, each once,
+/// in the order of the module documentation, if `run_top(k)` runs before
+/// `run_rest(k)` and `run_rest(k + 1)` (cyclically) for every `k`; apart from that,
+/// in any order, on any thread. The `run_top` of different slabs touch different
+/// slots, and so do the `run_rest`.
+pub fn run_top<P: PairPass>(
+    pass: &P,
+    slabs: &Slabs,
+    k: usize,
+    upper: &mut Part<'_, P::Acc>,
+    next: &mut Part<'_, P::Acc>,
+) {
+    visit_layer(pass, slabs, slabs.layers_of(k).end - 1, upper, next);
+}
+
+/// The second task of slab `k` (see [`run_top`]): the pairs of its other layers,
+/// from the top down, its lowest layer last. `upper` holds the slab's slots past its
+/// lowest layer, `lowest` those of its lowest layer.
+pub fn run_rest<P: PairPass>(
+    pass: &P,
+    slabs: &Slabs,
+    k: usize,
+    upper: &mut Part<'_, P::Acc>,
+    lowest: &mut Part<'_, P::Acc>,
+) {
+    let layers = slabs.layers_of(k);
+    for x in (layers.start + 1..layers.end - 1).rev() {
+        visit_layer(pass, slabs, x, upper, lowest);
     }
+    // The first particle of each pair is in the lowest layer: look there first.
+    visit_layer(pass, slabs, layers.start, lowest, upper);
 }
 
 /// Computes each pair and adds its shares in turn, on the calling thread.
@@ -283,11 +311,9 @@ impl Runner for Serial {
     #[inline(always)]
     fn run<P: PairPass>(&mut self, pass: &P, acc: &mut [P::Acc]) {
         let slabs = Slabs::of(pass);
-        // One group, all of whose slots are at hand: the order of `run_group`, in
-        // one visit.
-        let cells = slabs
-            .order(0..slabs.count())
-            .flat_map(|x| slabs.cells_of(x));
+        // All slots are at hand: the tasks of every slab in one visit, in an order
+        // that keeps their rule.
+        let cells = slabs.order().flat_map(|x| slabs.cells_of(x));
         pass.visit(cells, |a, b, v| {
             P::add_first(&mut acc[a], v);
             P::add_second(&mut acc[b], v);

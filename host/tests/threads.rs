@@ -2,11 +2,12 @@
 //! addition: every preset gives the same bits (positions, velocities, forces,
 //! densities, state hash) with 1 to 5 threads as with the serial step.
 
-use sdpd::exec::{Chunk, PairPass, Runner};
+use sdpd::exec::{Chunk, PairPass, Runner, run_rest, run_top};
 use sdpd::preset::{self, PRESETS};
 use sdpd::{Params, Sim, StepError};
 use sdpd_cli::HeapStore;
-use sdpd_cli::parallel::Threads;
+use sdpd_cli::parallel::{Task, Threads};
+use std::sync::Mutex;
 
 /// Every bit of the state a step produces.
 fn fingerprint(sim: &Sim<'_>) -> (u64, Vec<u64>) {
@@ -294,13 +295,61 @@ fn a_crowded_last_cell_in_storage_with_spare_cell_slots() {
 /// their pair and whose accumulators remember the order of their shares: each
 /// particle pairs with the next one in its cell and with the same place one layer on
 /// (cyclically), so every layer's pairs reach its own layer and the next.
+/// The cells of the layers `slow` take a millisecond each, and the pass notes which
+/// thread visits each layer.
 struct Recorded {
     layers: usize,
     per: usize,
     k: usize,
+    slow: std::ops::Range<usize>,
+    seen: Mutex<Vec<(usize, std::thread::ThreadId)>>,
 }
 
 impl Recorded {
+    fn new(layers: usize, per: usize, k: usize) -> Self {
+        Recorded {
+            layers,
+            per,
+            k,
+            slow: 0..0,
+            seen: Mutex::new(Vec::new()),
+        }
+    }
+
+    /// The accumulators that the order of sdpd::exec gives, computed here from its
+    /// rule: a slot in the lowest layer of its slab gets the pairs of the layer below
+    /// first, any other slot the pairs of its own layer first.
+    fn expected(&self) -> Vec<u64> {
+        let n = self.cells() * self.k;
+        let layers = self.layers;
+        let slabs = sdpd::exec::Slabs::of(self);
+        let lowest: Vec<bool> = (0..layers)
+            .map(|x| (0..slabs.count()).any(|k| slabs.layers_of(k).start == x))
+            .collect();
+        // Each slot's shares, tagged (layer of the first cell, order of the visit).
+        let mut shares: Vec<Vec<(usize, usize, u64, bool)>> = vec![Vec::new(); n];
+        let mut seq = 0;
+        for c in 0..self.cells() {
+            for (a, b) in self.pairs(c) {
+                let v = (a as u64) << 32 | b as u64;
+                shares[a].push((c / self.per, seq, v, true));
+                shares[b].push((c / self.per, seq, v, false));
+                seq += 1;
+            }
+        }
+        let mut expected = vec![0u64; n];
+        for (s, list) in shares.iter_mut().enumerate() {
+            let x = s / (self.per * self.k);
+            let below = (x + layers - 1) % layers;
+            let first = if lowest[x] { below } else { x };
+            list.sort_by_key(|&(l, q, _, _)| (l != first, q));
+            for &(_, _, v, is_first) in list.iter() {
+                Recorded::mix(&mut expected[s], if is_first { v } else { !v });
+            }
+        }
+        expected
+    }
+
     /// The pairs of first cell `c`, in visiting order.
     fn pairs(&self, c: usize) -> Vec<(usize, usize)> {
         let cells = self.layers * self.per;
@@ -334,6 +383,12 @@ impl PairPass for Recorded {
     }
     fn visit<I: Iterator<Item = usize>, F: FnMut(usize, usize, u64)>(&self, cells: I, mut emit: F) {
         for c in cells {
+            let layer = c / self.per;
+            if self.slow.contains(&layer) {
+                std::thread::sleep(std::time::Duration::from_millis(1));
+            }
+            let me = std::thread::current().id();
+            self.seen.lock().expect("not poisoned").push((layer, me));
             for (a, b) in self.pairs(c) {
                 emit(a, b, (a as u64) << 32 | b as u64);
             }
@@ -349,42 +404,13 @@ impl PairPass for Recorded {
 
 #[test]
 fn each_slot_receives_its_shares_in_the_order_the_slabs_fix() {
-    // The order of sdpd::exec, computed here from its rule: a slot in the lowest
-    // layer of its slab gets the pairs of the layer below first, any other slot the
-    // pairs of its own layer first; the serial runner and 2 to 6 threads keep it.
+    // The serial runner and 2 to 6 threads keep the order of the rule.
     for layers in [1, 2, 3, 4, 5, 7, 12] {
-        let pass = Recorded {
-            layers,
-            per: 3,
-            k: 200,
-        };
+        let pass = Recorded::new(layers, 3, 200);
         let n = pass.cells() * pass.k;
         let slabs = sdpd::exec::Slabs::of(&pass);
         assert_eq!(slabs.count(), if layers >= 4 { layers / 2 } else { 1 });
-        let lowest: Vec<bool> = (0..layers)
-            .map(|x| (0..slabs.count()).any(|k| slabs.layers_of(k).start == x))
-            .collect();
-        // Each slot's shares, tagged (layer of the first cell, order of the visit).
-        let mut shares: Vec<Vec<(usize, usize, u64, bool)>> = vec![Vec::new(); n];
-        let mut seq = 0;
-        for c in 0..pass.cells() {
-            for (a, b) in pass.pairs(c) {
-                let v = (a as u64) << 32 | b as u64;
-                shares[a].push((c / pass.per, seq, v, true));
-                shares[b].push((c / pass.per, seq, v, false));
-                seq += 1;
-            }
-        }
-        let mut expected = vec![0u64; n];
-        for (s, list) in shares.iter_mut().enumerate() {
-            let x = s / (pass.per * pass.k);
-            let below = (x + layers - 1) % layers;
-            let first = if lowest[x] { below } else { x };
-            list.sort_by_key(|&(l, q, _, _)| (l != first, q));
-            for &(_, _, v, is_first) in list.iter() {
-                Recorded::mix(&mut expected[s], if is_first { v } else { !v });
-            }
-        }
+        let expected = pass.expected();
         let mut got = vec![0u64; n];
         sdpd::exec::Serial.run(&pass, &mut got);
         assert!(got == expected, "{layers} layers: the serial order");
@@ -396,17 +422,134 @@ fn each_slot_receives_its_shares_in_the_order_the_slabs_fix() {
     }
 }
 
+/// Run the slab tasks of `pass` in `order`, on this thread.
+fn run_tasks(pass: &Recorded, order: &[Task]) -> Vec<u64> {
+    let mut acc = vec![0u64; pass.cells() * pass.k];
+    let slabs = sdpd::exec::Slabs::of(pass);
+    let count = slabs.count();
+    let (mut lowest, mut upper): (Vec<_>, Vec<_>) = slabs.parts(pass, &mut acc).unzip();
+    for &task in order {
+        match task {
+            Task::Top(k) => run_top(pass, &slabs, k, &mut upper[k], &mut lowest[(k + 1) % count]),
+            Task::Rest(k) => run_rest(pass, &slabs, k, &mut upper[k], &mut lowest[k]),
+        }
+    }
+    drop((lowest, upper));
+    acc
+}
+
 #[test]
-fn the_threaded_runs_above_cut_the_slabs_into_groups() {
-    // The presets of the bit-identity tests above have slabs enough for two groups
-    // and more (else those tests would compare the serial step with itself).
-    struct Groups(Vec<usize>);
-    impl Runner for Groups {
+fn the_slab_tasks_give_the_serial_bits_in_any_order_that_keeps_their_rule() {
+    // The rule: the top of slab k before the rest of slabs k and k + 1 (cyclically).
+    // Checked against orders that keep it (a lane, tops first either way round, and
+    // random ones), and against one that breaks it (so the check can fail).
+    for layers in [4, 5, 7, 12, 17] {
+        let pass = Recorded::new(layers, 2, 50);
+        let count = sdpd::exec::Slabs::of(&pass).count();
+        let expected = pass.expected();
+        let lane: Vec<Task> = sdpd_cli::parallel::lane(0..count).collect();
+        assert_eq!(
+            run_tasks(&pass, &lane),
+            expected,
+            "{layers} layers: one lane"
+        );
+        let up: Vec<Task> = (0..count)
+            .map(Task::Top)
+            .chain((0..count).map(Task::Rest))
+            .collect();
+        assert_eq!(
+            run_tasks(&pass, &up),
+            expected,
+            "{layers} layers: tops first"
+        );
+        let down: Vec<Task> = (0..count)
+            .rev()
+            .map(Task::Top)
+            .chain((0..count).rev().map(Task::Rest))
+            .collect();
+        assert_eq!(
+            run_tasks(&pass, &down),
+            expected,
+            "{layers} layers: tops first, downwards"
+        );
+        // Random orders: each time, any task whose tops have run.
+        let mut seed = 0x2545_F491_4F6C_DD1Du64 ^ layers as u64;
+        for round in 0..20 {
+            let (mut order, mut topped) = (Vec::new(), vec![false; count]);
+            let mut left: Vec<Task> = up.clone();
+            while !left.is_empty() {
+                let ready: Vec<usize> = (0..left.len())
+                    .filter(|&i| match left[i] {
+                        Task::Top(_) => true,
+                        Task::Rest(k) => topped[k] && topped[(k + count - 1) % count],
+                    })
+                    .collect();
+                seed ^= seed << 13;
+                seed ^= seed >> 7;
+                seed ^= seed << 17;
+                let task = left.remove(ready[(seed % ready.len() as u64) as usize]);
+                if let Task::Top(k) = task {
+                    topped[k] = true;
+                }
+                order.push(task);
+            }
+            assert_eq!(
+                run_tasks(&pass, &order),
+                expected,
+                "{layers} layers, order {round}: {order:?}"
+            );
+        }
+        // The rest of slab 1 before the top of slab 0 breaks the rule.
+        let mut broken = up.clone();
+        broken.retain(|&t| t != Task::Rest(1));
+        broken.insert(0, Task::Rest(1));
+        assert_ne!(
+            run_tasks(&pass, &broken),
+            expected,
+            "{layers} layers: a broken order"
+        );
+    }
+}
+
+#[test]
+fn a_thread_that_comes_free_takes_the_tasks_left_in_another_lane() {
+    // Two lanes of three slabs; the lowest five layers are slow, all in the first
+    // lane. The second thread ends its lane long before the first, then takes tasks
+    // from the end of the first lane: the first lane's layers are visited by both
+    // threads, and the bits are those of the rule.
+    let mut pass = Recorded::new(12, 3, 100);
+    pass.slow = 0..5;
+    let count = sdpd::exec::Slabs::of(&pass).count();
+    let n = pass.cells() * pass.k;
+    assert_eq!(sdpd_cli::parallel::cuts(&pass, n, 2), vec![0, 3, 6]);
+    let mut got = vec![0u64; n];
+    Threads::new(2).run(&pass, &mut got);
+    assert!(got == pass.expected(), "the order of the rule");
+    let seen = pass.seen.lock().expect("not poisoned");
+    let first_lane: std::collections::HashSet<_> = seen
+        .iter()
+        .filter(|(x, _)| *x < 6)
+        .map(|(_, id)| *id)
+        .collect();
+    assert_eq!(
+        first_lane.len(),
+        2,
+        "the first lane's layers were visited by one thread"
+    );
+    assert_eq!(count, 6);
+}
+
+#[test]
+fn the_threaded_runs_above_run_their_passes_on_several_threads() {
+    // The presets of the bit-identity tests above have slabs and particles enough
+    // for two threads and more (else those tests would compare the serial step with
+    // itself).
+    struct Spread(Vec<usize>);
+    impl Runner for Spread {
         fn run<P: PairPass>(&mut self, pass: &P, acc: &mut [P::Acc]) {
-            let slabs = sdpd::exec::Slabs::of(pass).count();
-            self.0
-                .push(sdpd_cli::parallel::cuts(pass, acc.len(), 5).len() - 1);
-            assert!(slabs >= *self.0.last().expect("pushed"));
+            let t = sdpd_cli::parallel::pass_threads(pass, acc.len(), 5);
+            assert!(t <= sdpd::exec::Slabs::of(pass).count());
+            self.0.push(t);
             sdpd::exec::Serial.run(pass, acc);
         }
     }
@@ -415,12 +558,12 @@ fn the_threaded_runs_above_cut_the_slabs_into_groups() {
         .iter()
         .filter(|p| p.sizes().expect("sizes").particles <= 3000)
     {
-        let mut g = Groups(Vec::new());
+        let mut g = Spread(Vec::new());
         run_by(p.name, 1, &mut g);
         multi += usize::from(g.0.iter().all(|&k| k >= 2));
     }
-    assert!(multi >= 3, "{multi} presets run on two groups or more");
-    let mut g = Groups(Vec::new());
+    assert!(multi >= 3, "{multi} presets run on two threads or more");
+    let mut g = Spread(Vec::new());
     run_by("rpf-solvent", 1, &mut g);
     assert!(g.0.iter().all(|&k| k >= 4), "{:?}", g.0);
 }
