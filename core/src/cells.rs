@@ -197,7 +197,7 @@ impl CellGrid {
     /// on `pos`, for the few that pass. The exact test alone decides, so the pairs
     /// and their `r_ij` are those of a scan of `pos` alone, bit for bit. The first
     /// stage tests a segment's candidates for `G` particles of the cell at once
-    /// (into bit masks, [`masks`]); their pairs are then visited particle by
+    /// (into bit masks, by `masks`); their pairs are then visited particle by
     /// particle, lowest slot first, the order of one particle at a time.
     #[inline(always)]
     pub fn for_each_pair_in<F: FnMut(usize, usize, usize, usize, Vec3, Real)>(

@@ -4,7 +4,7 @@
 //! milliseconds of serial work around them. Starting threads for each pass (as
 //! `std::thread::scope` does) costs a thread start and the wake-up of an idle core
 //! per pass, and the worker starts late by that much. A pool's workers are started
-//! once; between tasks they spin for a short while ([`SPIN`]) before they sleep, so
+//! once; between tasks they spin for a short while (`SPIN`, 5 ms) before they sleep, so
 //! a task that follows soon starts at once.
 //!
 //! [`Pool::broadcast`] runs one task on every thread (the caller's and each

@@ -26,7 +26,7 @@ pub enum DtRule {
     /// `time.dt`, used as given.
     Explicit,
     /// `time.dt_fraction` of the binding limit at the start (resolved by
-    /// [`crate::run::prepare`], which writes the result into `config.dt`).
+    /// [`crate::setup::resolve`], which writes the result into `config.dt`).
     Fraction(Real),
 }
 
