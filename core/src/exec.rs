@@ -266,9 +266,9 @@ fn visit_layer<P: PairPass>(
     });
 }
 
-/// The first of the two tasks of slab `k` (of two slabs or more): the pairs of its
-/// top layer. `upper` holds the slab's slots past its lowest layer, `next` the
-/// lowest layer of slab `k + 1` (cyclically), whose slots get these shares first.
+/// The first of the two tasks of slab `k`: the pairs of its top layer. `upper`
+/// holds the slab's slots past its lowest layer, `next` the lowest layer of slab
+/// `k + 1` (cyclically), whose slots get these shares first.
 ///
 /// With [`run_rest`], the tasks of all slabs add every share of the pass, each once,
 /// in the order of the module documentation, if `run_top(k)` runs before
@@ -282,7 +282,14 @@ pub fn run_top<P: PairPass>(
     upper: &mut Part<'_, P::Acc>,
     next: &mut Part<'_, P::Acc>,
 ) {
-    visit_layer(pass, slabs, slabs.layers_of(k).end - 1, upper, next);
+    let layers = slabs.layers_of(k);
+    if layers.len() > 1 {
+        visit_layer(pass, slabs, layers.end - 1, upper, next);
+    } else {
+        // A slab of one layer (a grid of one layer) is its own top and lowest layer,
+        // and the next slab is itself: its slots are all in `next`.
+        visit_layer(pass, slabs, layers.start, next, upper);
+    }
 }
 
 /// The second task of slab `k` (see [`run_top`]): the pairs of its other layers,
@@ -296,6 +303,10 @@ pub fn run_rest<P: PairPass>(
     lowest: &mut Part<'_, P::Acc>,
 ) {
     let layers = slabs.layers_of(k);
+    if layers.len() < 2 {
+        // A slab of one layer: its top was all of it.
+        return;
+    }
     for x in (layers.start + 1..layers.end - 1).rev() {
         visit_layer(pass, slabs, x, upper, lowest);
     }

@@ -442,24 +442,23 @@ fn run_tasks(pass: &Recorded, order: &[Task]) -> Vec<u64> {
 fn the_slab_tasks_give_the_serial_bits_in_any_order_that_keeps_their_rule() {
     // The rule: the top of slab k before the rest of slabs k and k + 1 (cyclically).
     // Checked against orders that keep it (a lane, tops first either way round, and
-    // random ones), and against one that breaks it (so the check can fail).
-    for layers in [4, 5, 7, 12, 17] {
+    // random ones; a grid of one to three layers is one slab, its own next), and
+    // against one that breaks it (so the check can fail).
+    for layers in [1, 2, 3, 4, 5, 7, 12, 17] {
         let pass = Recorded::new(layers, 2, 50);
         let count = sdpd::exec::Slabs::of(&pass).count();
         let expected = pass.expected();
         let lane: Vec<Task> = sdpd_cli::parallel::lane(0..count).collect();
-        assert_eq!(
-            run_tasks(&pass, &lane),
-            expected,
+        assert!(
+            run_tasks(&pass, &lane) == expected,
             "{layers} layers: one lane"
         );
         let up: Vec<Task> = (0..count)
             .map(Task::Top)
             .chain((0..count).map(Task::Rest))
             .collect();
-        assert_eq!(
-            run_tasks(&pass, &up),
-            expected,
+        assert!(
+            run_tasks(&pass, &up) == expected,
             "{layers} layers: tops first"
         );
         let down: Vec<Task> = (0..count)
@@ -467,9 +466,8 @@ fn the_slab_tasks_give_the_serial_bits_in_any_order_that_keeps_their_rule() {
             .map(Task::Top)
             .chain((0..count).rev().map(Task::Rest))
             .collect();
-        assert_eq!(
-            run_tasks(&pass, &down),
-            expected,
+        assert!(
+            run_tasks(&pass, &down) == expected,
             "{layers} layers: tops first, downwards"
         );
         // Random orders: each time, any task whose tops have run.
@@ -493,19 +491,20 @@ fn the_slab_tasks_give_the_serial_bits_in_any_order_that_keeps_their_rule() {
                 }
                 order.push(task);
             }
-            assert_eq!(
-                run_tasks(&pass, &order),
-                expected,
+            assert!(
+                run_tasks(&pass, &order) == expected,
                 "{layers} layers, order {round}: {order:?}"
             );
+        }
+        if count < 2 {
+            continue;
         }
         // The rest of slab 1 before the top of slab 0 breaks the rule.
         let mut broken = up.clone();
         broken.retain(|&t| t != Task::Rest(1));
         broken.insert(0, Task::Rest(1));
-        assert_ne!(
-            run_tasks(&pass, &broken),
-            expected,
+        assert!(
+            run_tasks(&pass, &broken) != expected,
             "{layers} layers: a broken order"
         );
     }
