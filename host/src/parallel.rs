@@ -123,8 +123,9 @@ pub fn cuts<P: PairPass>(pass: &P, n: usize, t: usize) -> Vec<usize> {
 
 /// The tasks of the slabs `lane` in the order their thread runs them: the top of
 /// the last slab, then, from the last slab down, the top of the slab below (if in
-/// the lane) and the rest of the slab. This is the serial order, so each task finds
-/// in the cache much of what the one before read.
+/// the lane) and the rest of the slab. Slab by slab this follows the serial visit
+/// (which, in a slab of three layers, visits the middle layer before the top of the
+/// slab below), so each task finds in the cache much of what the one before read.
 pub fn lane(lane: Range<usize>) -> impl Iterator<Item = Task> {
     let (first, last) = (lane.start, lane.end - 1);
     core::iter::once(Task::Top(last)).chain(lane.rev().flat_map(move |k| {
@@ -140,7 +141,7 @@ const TAKEN: u8 = 1;
 /// A task that has ended.
 const DONE: u8 = 2;
 
-/// Marks its task done when dropped: at the task's end, also when it unwinds (so
+/// Marks a top done when dropped: at the task's end, also when it unwinds (so
 /// that no thread waits for it for ever; the pool raises the panic).
 struct Done<'a>(&'a AtomicU8);
 
@@ -255,7 +256,7 @@ impl Runner for Threads {
         let run = |task: Task| match task {
             Task::Top(k) => top(k),
             Task::Rest(k) => {
-                let _done = Done(&state[count + k]);
+                // No thread waits for a rest, so its state stays taken.
                 for j in [k, (k + count - 1) % count] {
                     if take_task(Task::Top(j)) {
                         top(j);
