@@ -162,6 +162,11 @@ impl Slabs {
         self.count
     }
 
+    /// Number of layers.
+    pub fn layers(&self) -> usize {
+        self.layers
+    }
+
     /// The layers of slab `k`.
     pub fn layers_of(&self, k: usize) -> Range<usize> {
         k * self.layers / self.count..(k + 1) * self.layers / self.count
@@ -197,33 +202,33 @@ impl Slabs {
         }))
     }
 
-    /// `acc` (one accumulator per slot of `pass`) cut into the parts of each slab in
-    /// turn: the slots of its lowest layer, then the rest of its slots (the parts
-    /// [`run_top`] and [`run_rest`] take).
-    pub fn parts<'a, P: PairPass, A>(
-        &self,
-        pass: &'a P,
-        acc: &'a mut [A],
-    ) -> impl Iterator<Item = (Part<'a, A>, Part<'a, A>)> + 'a {
-        let slabs = *self;
-        let (mut tail, mut at, mut k) = (acc, 0, 0);
-        core::iter::from_fn(move || {
-            if k == slabs.count {
-                return None;
-            }
-            let h = pass.first_slot(slabs.past_lowest(k));
-            let end = pass.first_slot(slabs.first_cell(k + 1));
-            let (low, more) = core::mem::take(&mut tail).split_at_mut(h - at);
-            let (up, more) = more.split_at_mut(end - h);
-            let parts = (Part::new(at, low), Part::new(h, up));
-            (tail, at, k) = (more, end, k + 1);
-            Some(parts)
-        })
+    /// The layers the top task of slab `k` ([`run_top`]) reaches, as two runs of
+    /// consecutive layers: its top layer and the lowest layer of slab `k + 1`
+    /// (cyclically) as one run where they follow on, the second run then empty.
+    pub fn top_layers(&self, k: usize) -> [Range<usize>; 2] {
+        let top = self.layers_of(k).end - 1;
+        let next = self.layers_of((k + 1) % self.count).start;
+        if next == top + 1 {
+            [top..next + 1, next..next]
+        } else if next == top {
+            // A slab of one layer (a grid of one layer) is its own next slab.
+            [top..top + 1, top..top]
+        } else {
+            [top..top + 1, next..next + 1]
+        }
     }
 
-    /// The first cell past the lowest layer of slab `k`.
-    pub fn past_lowest(&self, k: usize) -> usize {
-        (self.layers_of(k).start + 1) * self.per_layer
+    /// The layers the rest of slab `k` ([`run_rest`]) reaches, as two runs (the
+    /// second empty): the layers of the slab.
+    pub fn rest_layers(&self, k: usize) -> [Range<usize>; 2] {
+        let layers = self.layers_of(k);
+        [layers.clone(), layers.end..layers.end]
+    }
+
+    /// The slots of the cells of `layers` (consecutive layers) in `pass`.
+    pub fn slots_of<P: PairPass>(&self, pass: &P, layers: Range<usize>) -> Range<usize> {
+        let first = |x: usize| pass.first_slot(x * self.per_layer);
+        first(layers.start)..first(layers.end)
     }
 }
 
@@ -242,8 +247,9 @@ impl<'a, A> Part<'a, A> {
 }
 
 /// Visit the pairs of layer `x`, adding their shares to `one` and `two`, which
-/// together hold every slot the layer reaches; the first particle of a pair is
-/// looked for in `one` first.
+/// together hold every slot the layer reaches. Where one of them holds them all
+/// (the other empty) a share is one lookup, as in the serial visit; otherwise a
+/// slot is looked for in `one` first.
 fn visit_layer<P: PairPass>(
     pass: &P,
     slabs: &Slabs,
@@ -251,6 +257,18 @@ fn visit_layer<P: PairPass>(
     one: &mut Part<'_, P::Acc>,
     two: &mut Part<'_, P::Acc>,
 ) {
+    if one.acc.is_empty() || two.acc.is_empty() {
+        let (s, all) = if one.acc.is_empty() {
+            (two.start, &mut *two.acc)
+        } else {
+            (one.start, &mut *one.acc)
+        };
+        pass.visit(slabs.cells_of(x), |a, b, v| {
+            P::add_first(&mut all[a - s], v);
+            P::add_second(&mut all[b - s], v);
+        });
+        return;
+    }
     let (s1, one) = (one.start, &mut *one.acc);
     let (s2, two) = (two.start, &mut *two.acc);
     // One unsigned compare per share: below `s1` wraps to a huge index.
@@ -266,52 +284,42 @@ fn visit_layer<P: PairPass>(
     });
 }
 
-/// The first of the two tasks of slab `k`: the pairs of its top layer. `upper`
-/// holds the slab's slots past its lowest layer, `next` the lowest layer of slab
-/// `k + 1` (cyclically), whose slots get these shares first.
+/// The first of the two tasks of slab `k`: the pairs of its top layer, whose
+/// shares reach the slots of [`Slabs::top_layers`]: `one` and `two` together hold
+/// those slots (one of them all, the other empty, is the fastest). The slots of
+/// the lowest layer of slab `k + 1` (cyclically) get these shares first.
 ///
 /// With [`run_rest`], the tasks of all slabs add every share of the pass, each once,
 /// in the order of the module documentation, if `run_top(k)` runs before
 /// `run_rest(k)` and `run_rest(k + 1)` (cyclically) for every `k`; apart from that,
-/// in any order, on any thread. The `run_top` of different slabs touch different
-/// slots, and so do the `run_rest`.
+/// in any order, on any thread. The `run_top` of different slabs reach different
+/// layers, and so do the `run_rest`; `run_top(k)` and `run_rest(j)` reach
+/// different layers unless `j` is `k` or `k + 1`.
 pub fn run_top<P: PairPass>(
     pass: &P,
     slabs: &Slabs,
     k: usize,
-    upper: &mut Part<'_, P::Acc>,
-    next: &mut Part<'_, P::Acc>,
+    one: &mut Part<'_, P::Acc>,
+    two: &mut Part<'_, P::Acc>,
 ) {
-    let layers = slabs.layers_of(k);
-    if layers.len() > 1 {
-        visit_layer(pass, slabs, layers.end - 1, upper, next);
-    } else {
-        // A slab of one layer (a grid of one layer) is its own top and lowest layer,
-        // and the next slab is itself: its slots are all in `next`.
-        visit_layer(pass, slabs, layers.start, next, upper);
-    }
+    visit_layer(pass, slabs, slabs.layers_of(k).end - 1, one, two);
 }
 
 /// The second task of slab `k` (see [`run_top`]): the pairs of its other layers,
-/// from the top down, its lowest layer last. `upper` holds the slab's slots past its
-/// lowest layer, `lowest` those of its lowest layer.
+/// from the top down, its lowest layer last, whose shares reach the slots of
+/// [`Slabs::rest_layers`] (the slab's): `one` and `two` together hold them.
 pub fn run_rest<P: PairPass>(
     pass: &P,
     slabs: &Slabs,
     k: usize,
-    upper: &mut Part<'_, P::Acc>,
-    lowest: &mut Part<'_, P::Acc>,
+    one: &mut Part<'_, P::Acc>,
+    two: &mut Part<'_, P::Acc>,
 ) {
     let layers = slabs.layers_of(k);
-    if layers.len() < 2 {
-        // A slab of one layer: its top was all of it.
-        return;
+    // A slab of one layer: its top was all of it.
+    for x in (layers.start..layers.end - 1).rev() {
+        visit_layer(pass, slabs, x, one, two);
     }
-    for x in (layers.start + 1..layers.end - 1).rev() {
-        visit_layer(pass, slabs, x, upper, lowest);
-    }
-    // The first particle of each pair is in the lowest layer: look there first.
-    visit_layer(pass, slabs, layers.start, lowest, upper);
 }
 
 /// Computes each pair and adds its shares in turn, on the calling thread.

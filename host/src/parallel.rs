@@ -14,7 +14,9 @@
 //! the tops that it needs and no thread has taken yet, or waits for them to end (a
 //! top needs nothing, so every wait ends). Every pair is computed once, by one
 //! thread; nothing is buffered and nothing is applied serially, and who computes a
-//! task changes no bit.
+//! task changes no bit. A task holds the layers it reaches while it runs and adds
+//! to them through one window of slots per run of layers (see `Held`), so a share
+//! costs one lookup, as in the serial visit.
 //!
 //! The per-particle loops of the step (the integrator's two halves, the cells and
 //! the `f32` copy of the binning, the equation of state, the gathers into particle
@@ -27,7 +29,7 @@
 use crate::pool::Pool;
 use sdpd::exec::{Chunk, PairPass, Part, Runner, Serial, Slabs, run_rest, run_top};
 use std::ops::Range;
-use std::sync::atomic::{AtomicU8, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU8, AtomicUsize, Ordering};
 use std::sync::{Mutex, MutexGuard, PoisonError};
 
 /// Below this many particles per thread a pass runs serially: the threads would
@@ -162,11 +164,104 @@ fn wait_for(ready: impl Fn() -> bool) {
     }
 }
 
-/// Take the part out of `m` (each part is held by one task at a time).
-fn take<'a, A>(m: &Mutex<Option<Part<'a, A>>>) -> Part<'a, A> {
-    lock(m)
-        .take()
-        .expect("a part is held by one task at a time")
+/// The accumulators of a pass, lent out to its tasks by whole layers: each task
+/// holds the layers it reaches ([`Slabs::top_layers`], [`Slabs::rest_layers`])
+/// while it runs, as one window of slots per run of layers.
+///
+/// `unsafe` in the host, the second piece: a task's window is cut from the whole
+/// `acc` by pointer, because its layers need not be at the ends of any piece a safe
+/// split would leave (the top of a slab reaches the next slab, the rest of a slab
+/// its own layers, so consecutive tasks' layers interleave). It is sound because a
+/// task first marks its layers held, and panics if another task holds one of them,
+/// before it makes its windows; it ends their use and releases the layers (release
+/// ordering, matched by the acquire of the next holder) before it returns or
+/// unwinds. So no slot is in two live windows, and a holder sees the writes of the
+/// one before. The task rule keeps the tasks that run at the same time on
+/// different layers, so the check never fires; it makes a fault of the schedule a
+/// panic rather than a data race.
+struct Held<'a, A> {
+    base: *mut A,
+    /// The first slot of each layer, and the number of slots (increasing: checked).
+    bounds: Vec<usize>,
+    layers: Vec<AtomicBool>,
+    _acc: std::marker::PhantomData<&'a mut [A]>,
+}
+
+// SAFETY: `Held` hands out windows of `acc` only to holders of disjoint layers (see
+// above), from any thread; `A: Send` lets a window's values move to that thread.
+unsafe impl<A: Send> Sync for Held<'_, A> {}
+
+impl<'a, A: Send> Held<'a, A> {
+    /// Lend out `acc`, the accumulators of `pass`, for as long as `acc` is
+    /// borrowed. Panics unless the layers' first slots increase to `acc.len()`.
+    fn new<P: PairPass>(pass: &P, slabs: &Slabs, acc: &'a mut [A]) -> Self {
+        let layers = slabs.layers();
+        let bounds: Vec<usize> = (0..layers)
+            .map(|x| slabs.slots_of(pass, x..x + 1).start)
+            .chain([acc.len()])
+            .collect();
+        assert!(
+            bounds.windows(2).all(|w| w[0] <= w[1]) && bounds[0] == 0,
+            "the first slots of a pass's cells increase"
+        );
+        Held {
+            base: acc.as_mut_ptr(),
+            bounds,
+            layers: (0..layers).map(|_| AtomicBool::new(false)).collect(),
+            _acc: std::marker::PhantomData,
+        }
+    }
+
+    /// Hold the layers of `runs` and call `f` with their windows (a part of an
+    /// empty run is empty).
+    fn run(&self, runs: [Range<usize>; 2], f: impl FnOnce(&mut Part<'_, A>, &mut Part<'_, A>)) {
+        let _hold = Hold::new(&self.layers, &runs);
+        let [mut one, mut two] = runs.map(|layers| {
+            let slots = self.bounds[layers.start]..self.bounds[layers.end];
+            // SAFETY: the slots lie in `acc` (the bounds increase to its length) and
+            // in layers that this task holds (`_hold`) until the windows' use ends
+            // below, and the slots of different layers differ (the bounds
+            // increase), so no other window overlaps this one while it is used.
+            let acc =
+                unsafe { std::slice::from_raw_parts_mut(self.base.add(slots.start), slots.len()) };
+            Part::new(slots.start, acc)
+        });
+        f(&mut one, &mut two);
+    }
+}
+
+/// The layers a task holds, released when it is dropped (also when it unwinds).
+struct Hold<'h> {
+    layers: &'h [AtomicBool],
+    runs: [Range<usize>; 2],
+}
+
+impl<'h> Hold<'h> {
+    /// Mark the layers of `runs` held; panics if a layer is held already.
+    fn new(layers: &'h [AtomicBool], runs: &[Range<usize>; 2]) -> Self {
+        let mut hold = Hold {
+            layers,
+            runs: [0..0, 0..0],
+        };
+        for (r, run) in runs.iter().enumerate() {
+            for x in run.clone() {
+                if layers[x].swap(true, Ordering::Acquire) {
+                    panic!("two tasks of a pass hold layer {x} at once");
+                }
+                // Held so far: released on drop, also by this panic's unwinding.
+                hold.runs[r] = run.start..x + 1;
+            }
+        }
+        hold
+    }
+}
+
+impl Drop for Hold<'_> {
+    fn drop(&mut self) {
+        for x in self.runs.iter().flat_map(|r| r.clone()) {
+            self.layers[x].store(false, Ordering::Release);
+        }
+    }
 }
 
 impl Runner for Threads {
@@ -222,10 +317,7 @@ impl Runner for Threads {
         if t <= 1 {
             return Serial.run(pass, acc);
         }
-        let (lowest, upper): (Vec<_>, Vec<_>) = slabs
-            .parts(pass, acc)
-            .map(|(low, up)| (Mutex::new(Some(low)), Mutex::new(Some(up))))
-            .unzip();
+        let held = Held::new(pass, &slabs, acc);
         // Thread g runs the tasks of lane g in order, then takes those left in the
         // other lanes from their ends. Before the rest of a slab, a thread runs the
         // tops it needs that no thread has taken yet, or waits for them to end: a top
@@ -247,11 +339,9 @@ impl Runner for Threads {
         };
         let top = |k: usize| {
             let _done = Done(&state[k]);
-            let next = (k + 1) % count;
-            let (mut up, mut low) = (take(&upper[k]), take(&lowest[next]));
-            run_top(pass, slabs, k, &mut up, &mut low);
-            *lock(&upper[k]) = Some(up);
-            *lock(&lowest[next]) = Some(low);
+            held.run(slabs.top_layers(k), |one, two| {
+                run_top(pass, slabs, k, one, two)
+            });
         };
         let run = |task: Task| match task {
             Task::Top(k) => top(k),
@@ -264,8 +354,9 @@ impl Runner for Threads {
                         wait_for(|| state[j].load(Ordering::Acquire) == DONE);
                     }
                 }
-                let (mut up, mut low) = (take(&upper[k]), take(&lowest[k]));
-                run_rest(pass, slabs, k, &mut up, &mut low);
+                held.run(slabs.rest_layers(k), |one, two| {
+                    run_rest(pass, slabs, k, one, two)
+                });
             }
         };
         self.pool().broadcast(&|g: usize| {
@@ -286,4 +377,35 @@ impl Runner for Threads {
 /// Lock `m`, also after a panic on another thread (which the pool raises anyway).
 fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
     m.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Hold;
+    use std::sync::atomic::{AtomicBool, Ordering};
+
+    fn held(layers: &[AtomicBool]) -> Vec<usize> {
+        (0..layers.len())
+            .filter(|&x| layers[x].load(Ordering::Relaxed))
+            .collect()
+    }
+
+    #[test]
+    fn a_task_holds_its_layers_until_it_ends_and_no_layer_is_held_twice() {
+        let layers: Vec<AtomicBool> = (0..8).map(|_| AtomicBool::new(false)).collect();
+        let top = Hold::new(&layers, &[3..5, 5..5]);
+        let wrap = Hold::new(&layers, &[7..8, 0..1]);
+        assert_eq!(held(&layers), vec![0, 3, 4, 7]);
+        // A task that reaches a held layer panics, and lets go of the layers it
+        // took before it (here 1 and 2, not 3, which is the first task's).
+        let clash = std::panic::catch_unwind(|| Hold::new(&layers, &[1..4, 4..4]));
+        assert!(clash.is_err(), "layer 3 held twice");
+        assert_eq!(held(&layers), vec![0, 3, 4, 7]);
+        drop(top);
+        assert_eq!(held(&layers), vec![0, 7]);
+        let rest = Hold::new(&layers, &[2..5, 5..5]);
+        assert_eq!(held(&layers), vec![0, 2, 3, 4, 7]);
+        drop((rest, wrap));
+        assert!(held(&layers).is_empty());
+    }
 }

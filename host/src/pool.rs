@@ -10,8 +10,9 @@
 //! [`Pool::broadcast`] runs one task on every thread (the caller's and each
 //! worker's) and returns when all have finished, like a `std::thread::scope` that
 //! spawns one thread per worker: the task may borrow from the caller's stack. The
-//! standard library has no such scoped pool, so this module holds the one piece of
-//! `unsafe` in the host: the task's lifetime is erased while the workers hold it,
+//! standard library has no such scoped pool, so this module holds one of the two
+//! pieces of `unsafe` in the host (the other lends a pass's accumulators to its
+//! tasks, in `parallel`): the task's lifetime is erased while the workers hold it,
 //! and `broadcast` does not return (nor unwind) before every worker has let go of
 //! it.
 

@@ -2,11 +2,12 @@
 //! addition: every preset gives the same bits (positions, velocities, forces,
 //! densities, state hash) with 1 to 5 threads as with the serial step.
 
-use sdpd::exec::{Chunk, PairPass, Runner, run_rest, run_top};
+use sdpd::exec::{Chunk, PairPass, Part, Runner, run_rest, run_top};
 use sdpd::preset::{self, PRESETS};
 use sdpd::{Params, Sim, StepError};
 use sdpd_cli::HeapStore;
 use sdpd_cli::parallel::{Task, Threads};
+use std::ops::Range;
 use std::sync::Mutex;
 
 /// Every bit of the state a step produces.
@@ -422,20 +423,58 @@ fn each_slot_receives_its_shares_in_the_order_the_slabs_fix() {
     }
 }
 
-/// Run the slab tasks of `pass` in `order`, on this thread.
+/// Run the slab tasks of `pass` in `order`, on this thread, each with its slots
+/// (its runs of layers) in the parts a task may be given: one window per run (one
+/// part, the other empty, where the run is all); and cut in two, the upper part
+/// first (so that both parts are looked in). Both give the same bits, returned.
 fn run_tasks(pass: &Recorded, order: &[Task]) -> Vec<u64> {
-    let mut acc = vec![0u64; pass.cells() * pass.k];
     let slabs = sdpd::exec::Slabs::of(pass);
-    let count = slabs.count();
-    let (mut lowest, mut upper): (Vec<_>, Vec<_>) = slabs.parts(pass, &mut acc).unzip();
-    for &task in order {
-        match task {
-            Task::Top(k) => run_top(pass, &slabs, k, &mut upper[k], &mut lowest[(k + 1) % count]),
-            Task::Rest(k) => run_rest(pass, &slabs, k, &mut upper[k], &mut lowest[k]),
+    let runs = |task: Task| match task {
+        Task::Top(k) => slabs.top_layers(k),
+        Task::Rest(k) => slabs.rest_layers(k),
+    };
+    let mut got = Vec::new();
+    for halves in [false, true] {
+        let mut acc = vec![0u64; pass.cells() * pass.k];
+        for &task in order {
+            let [r1, r2] = runs(task).map(|r| slabs.slots_of(pass, r));
+            let (p1, p2) = match (halves, r2.is_empty()) {
+                (false, _) => (r1, r2),
+                (true, true) => {
+                    let mid = (r1.start + r1.end) / 2;
+                    (mid..r1.end, r1.start..mid)
+                }
+                (true, false) => (r2, r1),
+            };
+            let (mut one, mut two) = parts(&mut acc, p1, p2);
+            match task {
+                Task::Top(k) => run_top(pass, &slabs, k, &mut one, &mut two),
+                Task::Rest(k) => run_rest(pass, &slabs, k, &mut one, &mut two),
+            }
         }
+        got.push(acc);
     }
-    drop((lowest, upper));
-    acc
+    assert!(got[0] == got[1], "the same bits from one part and from two");
+    got.swap_remove(0)
+}
+
+/// The parts of `acc` that hold the slots `a` and `b` (disjoint ranges).
+fn parts(acc: &mut [u64], a: Range<usize>, b: Range<usize>) -> (Part<'_, u64>, Part<'_, u64>) {
+    if b.is_empty() {
+        (Part::new(a.start, &mut acc[a]), Part::new(0, &mut []))
+    } else if a.is_empty() {
+        (Part::new(0, &mut []), Part::new(b.start, &mut acc[b]))
+    } else if a.start < b.start {
+        let (lo, hi) = acc.split_at_mut(b.start);
+        let a_len = a.len();
+        (
+            Part::new(a.start, &mut lo[a.start..a.start + a_len]),
+            Part::new(b.start, &mut hi[..b.len()]),
+        )
+    } else {
+        let (two, one) = parts(acc, b, a);
+        (one, two)
+    }
 }
 
 #[test]
