@@ -153,7 +153,8 @@ fn fill<T: Copy + Send + Sync, R: Runner>(runner: &mut R, vals: &mut [T], v: T) 
 }
 
 /// Bin the particles and compute densities (in particle order), `1/d` and `p/d^2`
-/// (in slot order: the order of the binning, which the force pass reads).
+/// (in slot order: the order of the binning, which the force pass reads); clear the
+/// force accumulators `w.force` (slot order) for the force pass.
 pub(crate) fn density<R: Runner>(
     p: &Params,
     grid: &CellGrid,
@@ -189,8 +190,10 @@ pub(crate) fn density<R: Runner>(
     let (order, slot) = (&*w.bin.order, &*w.bin.slot);
     gather(runner, sums, slot, &mut w.dens[..n]);
     let cfg = p.config();
-    let out = (&mut w.inv_d[..n], &mut w.pterm[..n]);
-    let bad = runner.for_chunks(out, |first, (inv_d, pterm)| {
+    // The same round clears the force accumulators (slot order) for the force pass.
+    let out = (&mut w.inv_d[..n], (&mut w.pterm[..n], &mut w.force[..n]));
+    let bad = runner.for_chunks(out, |first, (inv_d, (pterm, force))| {
+        force.fill(Vec3::zeros());
         for (k, (io, po)) in inv_d.iter_mut().zip(pterm).enumerate() {
             let d = *po;
             let i = order[first + k] as usize;
@@ -247,7 +250,6 @@ pub(crate) fn forces<R: Runner>(
 ) -> Result<(), StepError> {
     density(p, grid, st, w, step, runner)?;
     let n = st.pos.len();
-    fill(runner, &mut w.force[..n], Vec3::zeros());
     let force = &mut *w.force;
     let dens = Dens {
         pterm: w.pterm,
