@@ -182,7 +182,7 @@ pub const KEYS: &[Key] = &[
         "string",
         "-",
         "(the core's names, see `allowed_values`)",
-        "thermal-noise scheme (PHYSICS.md section 3); optional with accuracy",
+        "thermal-noise scheme (docs/model.md section 3); optional with accuracy",
     ),
     key(
         "noise.normals",

@@ -407,7 +407,7 @@ mod tests {
                 // The body limit cannot bind in a subsonic flow (docs/stability.md).
                 assert_eq!(r.bounded_up_to, 0.0, "{r:?}");
             } else {
-                // 1 x the limit PHYSICS.md gives is bounded everywhere.
+                // 1 x the limit docs/model.md section 6 gives is bounded everywhere.
                 assert!(r.bounded_up_to >= 1.0, "{r:?}");
             }
             // A step that fails is a crash, which has a step; an out-of-bounds run

@@ -203,7 +203,7 @@ pub fn diffusion(t: &[f64], g: &[f64], dim: usize) -> Option<Line> {
 }
 
 /// The hydrodynamic finite-box correction of a 3D periodic box of side `l`
-/// (PHYSICS.md section 9): `D_inf = D_L + 2.837297 kT / (6 pi eta l)`.
+/// (docs/model.md section 9): `D_inf = D_L + 2.837297 kT / (6 pi eta l)`.
 pub fn finite_box(d_l: f64, kt: f64, eta: f64, l: f64) -> f64 {
     d_l + 2.837297 * kt / (6.0 * std::f64::consts::PI * eta * l)
 }
@@ -284,7 +284,7 @@ pub fn relaxation_time(c: &[f64], dt: f64) -> Option<Est> {
     Some(Est::new(-1.0 / b, l.b.err / (b * b)))
 }
 
-/// The power-law reverse-Poiseuille profile of PHYSICS.md section 8 on one half:
+/// The power-law reverse-Poiseuille profile of docs/model.md section 8 on one half:
 /// `V(y) = Vc [1 - (|y - yc| / (L/4))^(1 + 1/p)]`, and its parameters.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct RpfFit {
@@ -424,7 +424,7 @@ pub fn rpf_fit(y: &[f64], v: &[f64], l: f64, rho_g: f64) -> Option<RpfFit> {
 }
 
 /// The shear stress a reverse-Poiseuille flow must carry by momentum balance
-/// (PHYSICS.md section 8): `rho g (L/4 - y)` on `[0, L/2)`, `rho g (y - 3L/4)` on
+/// (docs/model.md section 8): `rho g (L/4 - y)` on `[0, L/2)`, `rho g (y - 3L/4)` on
 /// `[L/2, L)`.
 pub fn rpf_tau_xy(rho_g: f64, l: f64, y: f64) -> f64 {
     if y < l / 2.0 {
@@ -714,7 +714,7 @@ mod tests {
 
     #[test]
     fn linear_shear_stress_profile_gives_the_viscosity_and_the_balance() {
-        // Newtonian RPF: v from PHYSICS.md section 8, tau = eta dv/dy = rho g (L/4 - y).
+        // Newtonian RPF: v from docs/model.md section 8, tau = eta dv/dy = rho g (L/4 - y).
         let (l, rho_g, eta) = (32.0, 0.01, 2.0);
         let ns = 64;
         let w = l / ns as f64;

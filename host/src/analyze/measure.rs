@@ -79,7 +79,7 @@ pub struct FlowResult {
     pub vx: Vec<Est>,
     /// Newtonian `v_max = rho g L^2 / (32 eta)` with the scene's `eta`.
     pub newtonian_vmax: f64,
-    /// Power-law fit (PHYSICS.md section 8).
+    /// Power-law fit (docs/model.md section 8).
     pub fit: Option<RpfFit>,
     /// Time-averaged number density per kind per slab.
     pub density: Vec<Vec<Est>>,
