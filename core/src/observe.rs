@@ -63,6 +63,54 @@ pub fn kinetic(sim: &Sim<'_>) -> Kinetic {
     }
 }
 
+/// Kinetic temperature of each particle kind,
+/// `T_k = sum_{i of kind k} m_i |v_i - u|^2 / (dim n_k)` (energy units), `u` the
+/// centre-of-mass velocity of the whole system; 0 for a kind with no particle.
+/// With the thermostat working near chains, the beads' `T` equals the solvent's.
+///
+/// ```
+/// # use sdpd::{Builder, Config, Params, Particle, Vec3, storage::Owned, observe};
+/// let mut cfg = Config::reduced(9); // a 9^3 box: 27 cells
+/// cfg.masses[1] = 2.0;
+/// let p = Params::new(&cfg).unwrap();
+/// let mut store: Box<Owned<2, 27, 0, 0>> = Box::new(Owned::new());
+/// let mut b = Builder::new(p, store.slices()).unwrap();
+/// let at = |id, kind, x, v| Particle { id, kind, pos: Vec3::new(x, 4.0, 4.0), vel: v };
+/// // Momentum 1*(3) + 2*(-1.5) = 0: u = 0.
+/// b.add_particle(at(0, 0, 1.0, Vec3::new(3.0, 0.0, 0.0))).unwrap();
+/// b.add_particle(at(1, 1, 5.0, Vec3::new(-1.5, 0.0, 0.0))).unwrap();
+/// let sim = b.build().unwrap();
+/// let t = observe::kind_temperatures(&sim);
+/// assert_eq!(t[0], 3.0); // 1 * 9 / 3
+/// assert_eq!(t[1], 1.5); // 2 * 2.25 / 3
+/// assert_eq!(t[2], 0.0);
+/// ```
+pub fn kind_temperatures(sim: &Sim<'_>) -> [Real; crate::MAX_KINDS] {
+    let mut p = Vec3::zeros();
+    let mut m = 0.0;
+    for (i, v) in sim.velocities().iter().enumerate() {
+        let mi = sim.mass(i);
+        p += v * mi;
+        m += mi;
+    }
+    let u = if m > 0.0 { p / m } else { Vec3::zeros() };
+    let mut sum = [0.0; crate::MAX_KINDS];
+    let mut count = [0u32; crate::MAX_KINDS];
+    for (i, (v, &k)) in sim.velocities().iter().zip(sim.kinds()).enumerate() {
+        let d = v - u;
+        sum[k as usize] += sim.mass(i) * d.norm_squared();
+        count[k as usize] += 1;
+    }
+    let dim = sim.params().config().dim as Real;
+    let mut t = [0.0; crate::MAX_KINDS];
+    for k in 0..crate::MAX_KINDS {
+        if count[k] > 0 {
+            t[k] = sum[k] / (dim * count[k] as Real);
+        }
+    }
+    t
+}
+
 /// Kinetic energy and total energy `K + sum_i m_i u(m_i d_i)` with the equation of
 /// state's internal energy ([`crate::eos::Eos::internal_energy`]): the total is
 /// conserved at `kT = 0`, `eta = 0` up to the integrator's error.

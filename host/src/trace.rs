@@ -469,6 +469,8 @@ pub struct Observables {
     pub density: Density,
     /// Largest `r / R0` of any bond (0 without bonds).
     pub max_bond_stretch: f64,
+    /// Kinetic temperature of each particle kind (`sdpd::observe::kind_temperatures`).
+    pub kind_temperature: Vec<f64>,
     /// `Rg^2` of each chain.
     pub rg2: Vec<f64>,
     /// `Re^2` of each chain.
@@ -504,6 +506,7 @@ impl Observables {
         let k = observe::kinetic(sim);
         let d = observe::density(sim);
         let dim = sim.params().config().dim;
+        let kinds = sim.params().config().kinds as usize;
         let shapes: Vec<_> = (0..sim.chains().len())
             .map(|c| observe::chain_shape(sim, c))
             .collect();
@@ -520,6 +523,10 @@ impl Observables {
                 max: num(d.max),
             },
             max_bond_stretch: num(observe::max_stretch(sim)),
+            kind_temperature: observe::kind_temperatures(sim)[..kinds]
+                .iter()
+                .map(|&t| num(t))
+                .collect(),
             rg2: shapes.iter().map(|s| num(s.rg2)).collect(),
             re2: shapes.iter().map(|s| num(s.re2)).collect(),
             com: None,
@@ -692,6 +699,8 @@ pub fn observables_schema() -> Value {
                 "description": "number density d_i statistics",
                 "properties": {"min": number(), "mean": number(), "max": number()}},
             "max_bond_stretch": {"type": "number", "minimum": 0, "description": "largest r / R0 of any bond (0 without bonds)"},
+            "kind_temperature": {"type": "array", "items": number(),
+                "description": "kinetic temperature of each particle kind, sum over the kind of m |v - u|^2 / (dim n_kind), u the centre-of-mass velocity of all particles, energy units (0 for a kind without particles)"},
             "rg2": per_chain("squared radius of gyration of each chain"),
             "re2": per_chain("squared end-to-end distance of each chain"),
             "com": {"type": "array", "items": vec3_schema("centre of mass"),

@@ -356,3 +356,106 @@ fn a_tiny_sweep_runs_every_length_and_seed_and_fits_the_exponents() {
     // The seeds differ, so the runs do.
     assert_ne!(per[0], per[1]);
 }
+
+/// [`CHAIN`] with frames every 10 steps, so that the bond lengths are measured.
+fn framed_run(dir: &Path, steps: &str, out: &str, extra: &[&str]) {
+    let mut run: Vec<&str> = CHAIN
+        .iter()
+        .map(|&a| if a == "0" { "10" } else { a })
+        .collect();
+    run.extend(["--steps", steps, "--out", out]);
+    run.extend(extra);
+    ok(dir, &run);
+}
+
+#[test]
+fn bond_statistics_and_kind_temperatures_agree_with_the_trace() {
+    let d = scratch();
+    framed_run(d.path(), "200", "c.mcap", &[]);
+    let r = json(d.path(), &["analyze", "c.mcap", "--json", "--skip", "0"]);
+    let t = &r["traces"][0];
+    let b = &t["chain"]["bonds"];
+    let data = sdpd_cli::analyze::data::read(&d.path().join("c.mcap")).unwrap();
+    // Frames at steps 0, 10, ..., 200 (the final one on beat), 7 bonds each.
+    assert_eq!(data.bond_frames.len(), 21);
+    assert!(data.bond_frames.iter().all(|f| f.1.len() == 7));
+    assert_eq!(data.bond_frames[3].0, 30);
+    assert_eq!(b["frames"], 21);
+    assert_eq!(b["samples"], 147);
+    let all: Vec<f64> = data.bond_frames.iter().flat_map(|f| f.1.clone()).collect();
+    let mean = all.iter().sum::<f64>() / all.len() as f64;
+    let rms = (all.iter().map(|x| x * x).sum::<f64>() / all.len() as f64).sqrt();
+    assert!((f(&b["mean"]["value"]) / mean - 1.0).abs() < 1e-12);
+    assert!((f(&b["rms"]["value"]) / rms - 1.0).abs() < 1e-12);
+    // The frames' bonds are among the observed states' (every 4 steps: steps
+    // 0, 20, 40, ... are both), so the run's largest bond is at least theirs.
+    let r0 = 1.4;
+    let max_frames = all
+        .iter()
+        .cloned()
+        .fold(0.0, |a: f64, x: f64| if x > a { x } else { a });
+    assert!((f(&b["max_frames"]) - max_frames).abs() < 1e-12);
+    let max_obs = data
+        .obs
+        .iter()
+        .map(|o| o.max_bond_stretch)
+        .fold(0.0, |a: f64, x: f64| if x > a { x } else { a });
+    assert!((f(&b["max_run"]) - max_obs * r0).abs() < 1e-12);
+    assert!(f(&b["max_run"]) >= max_frames * (1.0 - 1e-12));
+    let hist = b["histogram"].as_array().unwrap();
+    assert_eq!(hist.len(), 40);
+    assert!((hist.iter().map(f).sum::<f64>() - 1.0).abs() < 1e-12);
+    let above = all.iter().filter(|&&x| x > 0.9 * r0).count() as f64 / all.len() as f64;
+    assert_eq!(f(&b["beyond_0_9_r0"]), above);
+    // Swelling: <Rg^2> over the ideal chain of the measured rms bond, N = 8.
+    let ideal = rms * rms * 63.0 / 48.0;
+    let sw = f(&t["chain"]["swelling"]["value"]);
+    assert!((sw * ideal / f(&t["chain"]["rg2"]["value"]) - 1.0).abs() < 1e-12);
+    // Kinetic temperature by kind: the mean of the observations' values.
+    let kt = t["kind_temperature"].as_array().unwrap();
+    assert_eq!(kt.len(), 2);
+    for k in 0..2 {
+        let n = data.obs.len() as f64;
+        let m: f64 = data
+            .obs
+            .iter()
+            .map(|o| o.kind_temperature.as_ref().unwrap()[k])
+            .sum::<f64>()
+            / n;
+        assert!((f(&kt[k]["value"]) / m - 1.0).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn a_resumed_run_is_joined_to_the_run_it_continues() {
+    let d = scratch();
+    framed_run(d.path(), "400", "full.mcap", &[]);
+    framed_run(d.path(), "160", "a.mcap", &[]);
+    ok(
+        d.path(),
+        &[
+            "resume", "a.ckpt", "--steps", "240", "--out", "b.mcap", "-q",
+        ],
+    );
+    let full = json(d.path(), &["analyze", "full.mcap", "--json", "--skip", "0"]);
+    let joined = json(
+        d.path(),
+        &["analyze", "b.mcap", "a.mcap", "--json", "--skip", "0"],
+    );
+    let (tf, tj) = (&full["traces"], &joined["traces"]);
+    assert_eq!(tj.as_array().unwrap().len(), 1, "{joined}");
+    assert_eq!(tj[0]["path"], "a.mcap + b.mcap");
+    assert_eq!(tj[0]["observations"], tf[0]["observations"]);
+    assert_eq!(tj[0]["steps"], tf[0]["steps"]);
+    // Resume is bit-identical: the joined series are the uninterrupted run's.
+    for key in ["rg2", "re2", "c_g", "msd", "bonds"] {
+        assert_eq!(tj[0]["chain"][key], tf[0]["chain"][key], "{key}");
+    }
+    // Another seed is another run: kept apart.
+    framed_run(d.path(), "160", "s.mcap", &["--seed", "9"]);
+    let two = json(
+        d.path(),
+        &["analyze", "a.mcap", "s.mcap", "--json", "--skip", "0"],
+    );
+    assert_eq!(two["traces"].as_array().unwrap().len(), 2);
+}

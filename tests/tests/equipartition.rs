@@ -96,3 +96,43 @@ fn fdt_exact_variants_reach_the_set_temperature_2d() {
         );
     }
 }
+
+/// The thermostat near chains: beads (here twice as heavy as the solvent, on FENE
+/// bonds, inside the solvent's kernel support) reach the solvent's kinetic
+/// temperature, kind by kind (`observe::kind_temperatures`). A noise or friction
+/// that missed bonded pairs, or a mass entering the noise wrongly, would leave the
+/// beads at another temperature.
+#[test]
+fn chain_beads_share_the_solvent_temperature() {
+    use sdpd::scene::{Lattice, Placement};
+    let mut cfg = config_3d(NoiseVariant::EspanolRevenga);
+    cfg.masses[1] = 2.0;
+    let lattice = Lattice {
+        n: [9, 9, 9],
+        dx: 1.0,
+        jitter: 0.05,
+        solvent_kind: 0,
+        bead_kind: 1,
+        chains: 8,
+        beads: 10,
+        placement: Placement::Spread,
+    };
+    let mut sim = lattice_sim(cfg, &lattice);
+    sim.run(600).expect("stable");
+    let kt = sim.params().config().kt as f64;
+    let (mut solvent, mut beads) = (Vec::new(), Vec::new());
+    for _ in 0..200 {
+        sim.run(20).expect("stable");
+        let t = observe::kind_temperatures(&sim);
+        solvent.push(t[0] as f64 / kt);
+        beads.push(t[1] as f64 / kt);
+    }
+    let (ts, es) = block_mean(&solvent, 10);
+    let (tb, eb) = block_mean(&beads, 10);
+    println!("solvent T/T_set = {ts:.4} +- {es:.4}, beads (mass 2) {tb:.4} +- {eb:.4}");
+    assert!((ts - 1.0).abs() < 0.02, "solvent T/T_set = {ts} +- {es}");
+    assert!(
+        (tb - ts).abs() < 0.04 && (tb - ts).abs() < 4.0 * eb.hypot(es),
+        "beads T/T_set = {tb} +- {eb} against the solvent's {ts} +- {es}"
+    );
+}

@@ -47,6 +47,41 @@ pub struct ChainResult {
     /// the rms bond length of an ideal chain of this size (an overestimate for a
     /// swollen chain, so the window errs on the narrow side).
     pub b: f64,
+    /// Bond lengths from the `/chains` frames, when the trace has frames.
+    pub bonds: Option<BondResult>,
+    /// Swelling over the ideal chain with the measured bonds,
+    /// `<Rg^2> / (<b^2> (N^2 - 1) / (6 N))` (1 for an ideal chain; `<b^2>` from
+    /// the frames).
+    pub swelling: Option<Est>,
+}
+
+/// Bin width of [`BondResult::histogram`], in units of `R0`.
+pub const BOND_BIN: f64 = 0.025;
+
+/// The bond-length distribution of one trace.
+#[derive(Clone, Debug, Serialize)]
+pub struct BondResult {
+    /// FENE maximum extension `R0`.
+    pub r0: f64,
+    /// Frames used (after the skip).
+    pub frames: usize,
+    /// Bond lengths used (frames x bonds).
+    pub samples: usize,
+    /// Mean bond length (block average over frames of the frame mean).
+    pub mean: Est,
+    /// Root mean square bond length `<b^2>^(1/2)` (block average of `b^2`, error
+    /// propagated).
+    pub rms: Est,
+    /// Largest bond length in the frames used.
+    pub max_frames: f64,
+    /// Largest bond length of the whole run, every observation included (the
+    /// largest `max_bond_stretch` times `R0`).
+    pub max_run: f64,
+    /// Fraction of the frames' bond lengths above `0.9 R0`.
+    pub beyond_0_9_r0: f64,
+    /// Histogram of `r / R0` in bins of [`BOND_BIN`] from 0 to 1: the fraction
+    /// of the samples in each bin.
+    pub histogram: Vec<f64>,
 }
 
 /// One Rouse mode.
@@ -135,6 +170,10 @@ pub struct TraceResult {
     pub chain: Option<ChainResult>,
     /// Flow, for a reverse-Poiseuille scene.
     pub flow: Option<FlowResult>,
+    /// Kinetic temperature of each particle kind (block averages over the
+    /// observations used; `kind_temperature[0]` the solvent's in the presets),
+    /// when the trace has it.
+    pub kind_temperature: Option<Vec<Est>>,
 }
 
 fn transpose<T: Copy>(rows: &[&Vec<T>], n: usize) -> Vec<Vec<T>> {
@@ -161,13 +200,28 @@ pub fn measure(t: &TraceData, s: &Settings) -> TraceResult {
         obs.last().map_or(0, |o| o.step),
     );
     let chain = if spec.lattice.chains > 0 && !obs.is_empty() {
-        Some(chains(t, obs, dt_obs))
+        Some(chains(t, obs, dt_obs, s.skip))
     } else {
         None
     };
     let flow = match cfg.body {
         BodyForce::ReversePoiseuille { g } if !prof.is_empty() => Some(flow(t, prof, g as f64)),
         _ => None,
+    };
+    let temps: Vec<&Vec<f64>> = obs
+        .iter()
+        .filter_map(|o| o.kind_temperature.as_ref())
+        .collect();
+    let kind_temperature = if !obs.is_empty() && temps.len() == obs.len() {
+        let nk = temps[0].len();
+        Some(
+            transpose(&temps, nk)
+                .iter()
+                .map(|x| est::block_average(x, BLOCKS))
+                .collect(),
+        )
+    } else {
+        None
     };
     TraceResult {
         path: t.path.clone(),
@@ -178,10 +232,73 @@ pub fn measure(t: &TraceData, s: &Settings) -> TraceResult {
         observations: obs.len(),
         chain,
         flow,
+        kind_temperature,
     }
 }
 
-fn chains(t: &TraceData, obs: &[&super::data::Obs], dt_obs: f64) -> ChainResult {
+/// The bond-length distribution of the frames on beat after the skip, and the
+/// largest bond of every observation.
+fn bonds(t: &TraceData, skip: f64) -> Option<BondResult> {
+    let every = t.spec.output.frames_every;
+    if every == 0 {
+        return None;
+    }
+    let frames: Vec<&Vec<f64>> = t
+        .bond_frames
+        .iter()
+        .filter(|f| f.0 % every == 0 && !f.1.is_empty())
+        .map(|f| &f.1)
+        .collect();
+    let cut = ((frames.len() as f64) * skip).floor() as usize;
+    let frames = &frames[cut.min(frames.len())..];
+    if frames.is_empty() {
+        return None;
+    }
+    let r0 = t.spec.config.fene.r0 as f64;
+    let means: Vec<f64> = frames.iter().map(|f| est::mean(f)).collect();
+    let squares: Vec<f64> = frames
+        .iter()
+        .map(|f| f.iter().map(|b| b * b).sum::<f64>() / f.len() as f64)
+        .collect();
+    let b2 = est::block_average(&squares, BLOCKS);
+    let rms = b2.value.sqrt();
+    let nbins = (1.0 / BOND_BIN).round() as usize;
+    let mut histogram = vec![0.0; nbins];
+    let (mut samples, mut beyond, mut max_frames) = (0usize, 0usize, 0.0f64);
+    for f in frames {
+        for &b in f.iter() {
+            let bin = ((b / r0 / BOND_BIN) as usize).min(nbins - 1);
+            histogram[bin] += 1.0;
+            samples += 1;
+            beyond += usize::from(b > 0.9 * r0);
+            if b > max_frames {
+                max_frames = b;
+            }
+        }
+    }
+    for h in &mut histogram {
+        *h /= samples as f64;
+    }
+    let max_run = t
+        .obs
+        .iter()
+        .map(|o| o.max_bond_stretch)
+        .fold(0.0, |a, x| if x > a { x } else { a })
+        * r0;
+    Some(BondResult {
+        r0,
+        frames: frames.len(),
+        samples,
+        mean: est::block_average(&means, BLOCKS),
+        rms: Est::new(rms, b2.err / (2.0 * rms)),
+        max_frames,
+        max_run,
+        beyond_0_9_r0: beyond as f64 / samples as f64,
+        histogram,
+    })
+}
+
+fn chains(t: &TraceData, obs: &[&super::data::Obs], dt_obs: f64, skip: f64) -> ChainResult {
     let spec = &t.spec;
     let cfg = &spec.config;
     let nc = spec.lattice.chains as usize;
@@ -288,6 +405,16 @@ fn chains(t: &TraceData, obs: &[&super::data::Obs], dt_obs: f64) -> ChainResult 
         nu_sk = est::nu_from_sk(&ks, &s_k, rg2.value.sqrt(), b).map(|x| x.0);
         k = ks;
     }
+    let bonds = bonds(t, skip);
+    let swelling = bonds.as_ref().and_then(|b| {
+        let n = spec.lattice.beads as f64;
+        let ideal = b.rms.value * b.rms.value * (n * n - 1.0) / (6.0 * n);
+        (n > 1.0).then(|| {
+            let rel = (rg2.err / rg2.value).hypot(2.0 * b.rms.err / b.rms.value);
+            let v = rg2.value / ideal;
+            Est::new(v, v * rel)
+        })
+    });
     ChainResult {
         beads: spec.lattice.beads,
         chains: spec.lattice.chains,
@@ -304,6 +431,8 @@ fn chains(t: &TraceData, obs: &[&super::data::Obs], dt_obs: f64) -> ChainResult 
         s_k,
         nu_sk,
         b,
+        bonds,
+        swelling,
     }
 }
 

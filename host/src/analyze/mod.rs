@@ -71,6 +71,7 @@ pub fn analyze(paths: &[PathBuf], skip: f64) -> Result<Report> {
     for p in paths {
         data.push(data::read(p)?);
     }
+    let data = data::join_segments(data);
     // Traces analysed together must be of one kind: same dimension, and all flows
     // or all at rest (chain lengths, seeds and sizes may differ).
     let kind = |d: &data::TraceData| {

@@ -50,6 +50,21 @@ pub fn summary(r: &Report) -> String {
                 e(&c.rg2),
                 e(&c.re2)
             );
+            if let Some(b) = &c.bonds {
+                let _ = writeln!(
+                    s,
+                    "  bonds ({} frames, {} lengths): mean {}, rms {}, largest {:.4} in the frames, {:.4} in the run ({:.3} R0), {:.3}% above 0.9 R0; swelling <Rg^2> / ideal = {}",
+                    b.frames,
+                    b.samples,
+                    e(&b.mean),
+                    e(&b.rms),
+                    b.max_frames,
+                    b.max_run,
+                    b.max_run / b.r0,
+                    100.0 * b.beyond_0_9_r0,
+                    oe(&c.swelling)
+                );
+            }
             let _ = writeln!(s, "  tau_G (C_G on [0.1, 1]) = {}", oe(&c.tau_g));
             if let Some(f) = &c.d_fit {
                 let _ = writeln!(
@@ -77,6 +92,10 @@ pub fn summary(r: &Report) -> String {
                     oe(&c.nu_sk)
                 );
             }
+        }
+        if let Some(k) = &t.kind_temperature {
+            let list: Vec<String> = k.iter().map(e).collect();
+            let _ = writeln!(s, "  kinetic temperature by kind: {}", list.join(", "));
         }
         if let Some(f) = &t.flow {
             flow_summary(&mut s, f);
