@@ -78,4 +78,59 @@ for s in examples/paper/*.sh; do
     echo "$s accepted a bad size" >&2; exit 1
   fi
 done
+echo "-- the chain-model scan, quick: bond statistics in every trace"
+SDPD="$sdpd" JOBS=2 bash examples/paper/chain-model-scan.sh quick "$work/scan" > /dev/null
+"$venv/bin/python" - "$work/scan/scan.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert len(r["traces"]) == 4, len(r["traces"])
+for t in r["traces"]:
+    b = t["chain"]["bonds"]
+    assert b and b["samples"] > 0 and 0 < b["mean"]["value"] < b["r0"], t["path"]
+    assert abs(sum(b["histogram"]) - 1) < 1e-9
+    assert len(t["kind_temperature"]) == 2
+print("   scan: bonds of", [round(t["chain"]["bonds"]["mean"]["value"], 3) for t in r["traces"]])
+PY
+
+echo "-- the single-chain campaign, quick: killed mid-segment, resumed, analysed"
+camp="$work/campaign"
+SDPD="$sdpd" SEG=400 CKPT=100 bash examples/paper/single-chain-campaign.sh quick "$camp" > /dev/null
+# Kill one segment of a second pass hard, as the end of a working session would.
+sed -i 's/ 1200 / 2000 /' "$camp/plan.txt"
+SDPD="$sdpd" SEG=800 CKPT=100 JOBS=2 bash examples/paper/single-chain-campaign.sh run "$camp" > "$work/camp.log" 2>&1 &
+runner=$!
+for _ in $(seq 100); do
+  pid=$(pgrep -f "resume $camp/runs/" | head -n 1 || true)
+  [ -n "$pid" ] && break
+  sleep 0.05
+done
+sleep 0.3
+if [ -n "$pid" ] && kill -9 "$pid" 2>/dev/null; then
+  echo "   killed a running segment (pid $pid)"
+else
+  echo "   no segment caught running to kill (the runs were too quick): resumed runs only"
+fi
+wait "$runner" || true
+SDPD="$sdpd" SEG=800 CKPT=100 bash examples/paper/single-chain-campaign.sh run "$camp" > /dev/null
+SDPD="$sdpd" bash examples/paper/single-chain-campaign.sh status "$camp" | tail -n 1 | grep -q "runs not finished: 0"
+SDPD="$sdpd" bash examples/paper/single-chain-campaign.sh analyze "$camp" > /dev/null
+"$venv/bin/python" examples/paper/paper-results.py --single-chain "$camp/analysis/main/report.json" \
+  -o "$work/paper-results.json" > /dev/null
+"$venv/bin/python" - "$camp/analysis/main/report.json" "$work/paper-results.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+# Four runs (two lengths, two seeds), each joined from its segments into one
+# series from step 0 to 2000.
+assert len(r["traces"]) == 4, [t["path"] for t in r["traces"]]
+for t in r["traces"]:
+    assert t["steps"][1] == 2000 and " + " in t["path"], (t["path"], t["steps"])
+    # 201 observations (steps 0, 10, ..., 2000) once each, less the 10% skip.
+    assert t["observations"] == 201 - 20, t["observations"]
+res = json.load(open(sys.argv[2]))["single_chain"]
+assert res["n"] == [4, 8] and res["seeds"] == 2, res
+for k in ("nu_rg", "nu_d", "nu_tau_z", "tau_p_exponent"):
+    assert res[k] and len(res[k]) == 2, k
+print("   campaign: 4 runs joined from their segments; paper-results.json written")
+PY
+
 echo "suite-analyze: ok"

@@ -47,6 +47,10 @@ pub struct ChainResult {
     /// the rms bond length of an ideal chain of this size (an overestimate for a
     /// swollen chain, so the window errs on the narrow side).
     pub b: f64,
+    /// FENE spring constant `k` of the scene.
+    pub fene_k: f64,
+    /// FENE maximum extension `R0` of the scene.
+    pub fene_r0: f64,
     /// Bond lengths from the `/chains` frames, when the trace has frames.
     pub bonds: Option<BondResult>,
     /// Swelling over the ideal chain with the measured bonds,
@@ -431,6 +435,8 @@ fn chains(t: &TraceData, obs: &[&super::data::Obs], dt_obs: f64, skip: f64) -> C
         s_k,
         nu_sk,
         b,
+        fene_k: cfg.fene.k as f64,
+        fene_r0: cfg.fene.r0 as f64,
         bonds,
         swelling,
     }
