@@ -180,7 +180,7 @@ pub const PRESETS: [Scene; 11] = [
     },
     Scene {
         name: "single-chain",
-        about: "paper section 3: one chain of 20 beads in a 44^3 box (set lattice.beads for N = 5..100)",
+        about: "paper section 3: one chain of 20 beads in a 44^3 box, FENE R0 = 3 dx, k = 20 kT/R0^2 (set chains.beads for N = 5..100)",
         units: Units::Reduced,
         config: {
             let mut c = reduced(3, [44, 44, 44], BodyForce::None, 2.7);
@@ -188,6 +188,13 @@ pub const PRESETS: [Scene; 11] = [
             // count: the fastest of 85,184 Maxwell speeds is ~5.4 sqrt(kT/m), so
             // 0.25 dx / (c + |v|max) ~ 0.016; 0.015 as the other reduced presets.
             c.dt = 0.015;
+            // The bond chosen by the measured criterion of docs/paper.md ("the chain
+            // model"): safe at this dt over 10^5 steps (largest bond 0.86 R0) with the
+            // mean bond closest to dx (1.055 dx) of the scan.
+            c.fene = Fene {
+                k: 20.0 / (3.0 * 3.0),
+                r0: 3.0,
+            };
             c
         },
         lattice: lattice([44, 44, 44], 1.0, 1, 20, Placement::Spread),

@@ -4,6 +4,7 @@
 #
 #   examples/paper/chain-model-scan.sh full [OUT]    # the scan of docs/paper.md, 12^3 box
 #   examples/paper/chain-model-scan.sh quick [OUT]   # two bonds, short runs (CI)
+#   BONDS="2.5:20" examples/paper/chain-model-scan.sh full [OUT]   # only these R0:K
 #
 # Every run is the `single-chain` preset with `chains.r0` and `chains.k = K kT/R0^2`
 # set (kT = 1): N = 20 runs last 10^5 steps (the length of the safety criterion),
@@ -19,14 +20,17 @@ sdpd=${SDPD:-sdpd}
 jobs=${JOBS:-2}
 case $size in
 full)
-    # R0 K pairs: the paper's R0 = 1.4 over K = 1..50, then longer R0.
-    bonds="1.4:1 1.4:2 1.4:5 1.4:10 1.4:20 1.4:50 2.0:5 2.0:10 2.0:20 1.7:5 1.7:10"
+    # R0:K pairs: the paper's R0 = 1.4 over K = 1..50, then longer R0 at the K
+    # that pass the safety criterion (the largest r/R0 depends on K, not on R0).
+    bonds="1.4:1 1.4:2 1.4:5 1.4:10 1.4:20 1.4:50 2.0:10 2.0:20 2.5:20 3.0:20 3.0:30"
     long=100000; short=20000; box=[12,12,12] ;;
 quick)
     bonds="1.4:2 1.4:50"; long=2000; short=1000; box=[10,10,10] ;;
 *)
     echo "usage: $0 full|quick [OUT]" >&2; exit 2 ;;
 esac
+# BONDS="R0:K ..." runs only those pairs of the scan (e.g. to add one).
+bonds=${BONDS:-$bonds}
 mkdir -p "$out/traces"
 list=$(mktemp)
 trap 'rm -f "$list"' EXIT

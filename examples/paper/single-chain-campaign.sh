@@ -11,14 +11,18 @@
 #   <name> <beads N> <seed> <box sites L> <steps> <observe every> [group]
 # and, per run, runs/<name>/seg-<first step>.mcap (one trace a segment; frames
 # off, so a trace holds only the observations) and the latest checkpoint. A run
-# advances by one segment of SEG steps (default 20000) per turn, least advanced
-# first, JOBS at a time (default 2); each segment resumes the latest checkpoint
-# (`sdpd resume` is bit-identical), so a killed or stopped campaign loses at most
-# CKPT steps per run (default 5000) and `run` goes on where it stopped. Ctrl-C or
-# SIGTERM stops it cleanly: every running segment writes its checkpoint. Older
-# checkpoints are deleted once a newer one exists. `analyze` joins each run's
-# segments (sdpd analyze does) and analyses the runs of group `main` together and
-# every other group (e.g. the box-size test) on its own.
+# advances by one segment of SEG steps (default 20000) per turn, in the plan's
+# order (the seeds of one length together), JOBS at a time (default 2); each
+# segment resumes the latest checkpoint (`sdpd resume` is bit-identical), so a
+# killed campaign loses at most CKPT steps per run (default 5000) and `run` goes
+# on where it stopped. Ctrl-C, or `kill -TERM -- -PGID` (the whole process
+# group), stops it cleanly: every running segment finishes its trace and writes
+# its checkpoint. A segment killed hard leaves an unfinished trace (.part), which
+# `analyze` reads up to its last complete record. Older checkpoints are deleted
+# once a newer one exists. `analyze` joins each run's segments (sdpd analyze
+# does) and analyses the runs of group `main` together and every other group
+# (e.g. the box-size test) on its own. Each segment's wall time goes to
+# segments.log; `status` sums it.
 # SDPD names the sdpd binary (default: sdpd on PATH).
 set -euo pipefail
 mode=${1:-status}
@@ -54,7 +58,7 @@ advance() {
     local len=$(( total - step < seg ? total - step : seg ))
     # A segment killed before its first checkpoint left a trace at this start.
     rm -f "$rd/seg-$step.mcap" "$rd/seg-$step.mcap".part* "$rd"/*.tmp*
-    local rc=0
+    local rc=0 t0=$SECONDS
     if [ "$ck" = - ]; then
         "$sdpd" run single-chain --steps "$len" --set "chains.beads=$n" --set "seed=$seed" \
             --set "box.n=[$l,$l,$l]" --set "output.observe_every=$every" \
@@ -69,6 +73,8 @@ advance() {
         if [ -e "$f" ] && [ "$f" != "$ck2" ]; then rm -f "$f"; fi
     done
     echo "$name: step $step -> $step2 of $total (exit $rc)"
+    # Wall seconds of each segment (one core each), for the campaign's cost.
+    echo "$name $step $step2 $(( SECONDS - t0 ))" >> "$dir/segments.log"
     [ "$rc" = 0 ] || [ "$rc" = 130 ]
 }
 
@@ -80,29 +86,50 @@ status() {
             "$name" "$n" "$seed" "$l" "$step" "$total" $(( 100 * step / total ))
         [ "$step" -ge "$total" ] || left=$((left + 1))
     done < <(plan)
+    if [ -e "$dir/segments.log" ]; then
+        awk '{ s += $4; n++ } END { printf "segments run: %d, %.2f core-hours of wall time\n", n, s / 3600 }' \
+            "$dir/segments.log"
+    fi
     echo "runs not finished: $left"
 }
 
 run_all() {
+    # Ctrl-C in the terminal, or `kill -TERM -- -PGID` (a job started in the
+    # background of a script ignores SIGINT), reaches every running sdpd once, and
+    # each stops after its step with its trace finished and a checkpoint written;
+    # this loop then starts no new segment. (Forwarding the signal would make it a
+    # second one, on which sdpd stops at once.)
     local stop=0
-    trap 'stop=1; kill -INT 0 2>/dev/null || true' INT TERM
+    trap 'stop=1' INT TERM
     while [ "$stop" = 0 ]; do
-        # The least advanced runs first (by the fraction of their length done).
+        # The plan's order is the priority (short chains first, so that they are
+        # complete early); among the runs of one chain length and group, the
+        # least advanced first, so that their seeds move together.
         local turn
-        turn=$(while read -r name n seed l total every group; do
+        turn=$(local i=0; while read -r name n seed l total every group; do
+            i=$((i + 1))
             read -r ck step <<< "$(latest "$name")"
             if [ "$step" -lt "$total" ]; then
-                echo "$(( 1000000 * step / total )) $name $n $seed $l $total $every"
+                echo "$n:${group:-main} $i $(( 1000000 * step / total )) $name $n $seed $l $total $every"
             fi
-        done < <(plan) | sort -n | awk -v j="$jobs" 'NR <= j' | cut -d' ' -f2-)
+        done < <(plan) | awk '{ if (!($1 in first)) first[$1] = $2; print first[$1], $3, $0 }' \
+            | sort -n -k1,1 -k2,2 | awk -v j="$jobs" 'NR <= j' | cut -d' ' -f6-)
         [ -n "$turn" ] || { echo "campaign complete"; break; }
         local pids=()
         while read -r name n seed l total every; do
             advance "$name" "$n" "$seed" "$l" "$total" "$every" &
             pids+=($!)
         done <<< "$turn"
-        local ok=1
-        for p in "${pids[@]}"; do wait "$p" || ok=0; done
+        local ok=1 rc
+        for p in "${pids[@]}"; do
+            # A trapped signal interrupts `wait`: wait again until the segment ends.
+            while true; do
+                rc=0; wait "$p" || rc=$?
+                kill -0 "$p" 2>/dev/null || break
+            done
+            [ "$rc" = 0 ] || ok=0
+        done
+        if [ "$stop" = 1 ]; then echo "stopped: run again to continue"; break; fi
         [ "$ok" = 1 ] || { echo "a segment failed: see above" >&2; return 1; }
     done
 }
@@ -114,7 +141,11 @@ analyze() {
         local out=$dir/analysis/$g traces=()
         while read -r name n seed l total every group; do
             [ "${group:-main}" = "$g" ] || continue
-            for f in "$dir/runs/$name"/seg-*.mcap; do [ -e "$f" ] && traces+=("$f"); done
+            # With the unfinished traces of killed segments (.part): they hold
+            # states up to the checkpoint the next segment resumed from.
+            for f in "$dir/runs/$name"/seg-*.mcap "$dir/runs/$name"/seg-*.mcap.part*; do
+                if [ -e "$f" ]; then traces+=("$f"); fi
+            done
         done < <(plan)
         [ "${#traces[@]}" -gt 0 ] || continue
         mkdir -p "$out"

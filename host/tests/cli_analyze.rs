@@ -90,10 +90,10 @@ fn single_chain_measurements_agree_with_the_trace() {
     for w in s.windows(2) {
         assert!(f(&w[1]) < f(&w[0]) + 0.2);
     }
-    // S(k) = (1/N) sum_ij sinc(k r_ij) lies below N, and falls toward the
-    // one-bead value 1 at k = 2 pi / dx. It stays above 1 there: bonds of about
-    // 0.35 dx keep near neighbours in phase (a freely jointed chain of 8 such
-    // bonds, sinc(k b) = 0.4, gives S = 1 + (2/N) sum_m (N - m) 0.4^m = 2.0).
+    // S(k) = (1/N) sum_ij sinc(k r_ij) lies below N, and falls to about the
+    // one-bead value 1 at k = 2 pi / dx: with the preset's bonds of about 1.05 dx
+    // (spread 0.3-2.6 dx) the pair terms average out there. Short bonds would
+    // keep it higher (bonds of 0.35 dx, sinc(k b) = 0.4, give S = 2.0 for N = 8).
     assert!(f(&s[0]) < 8.0 && f(&s[0]) > f(&s[7]));
     assert!(f(&s[7]) > 0.8 && f(&s[7]) < 2.5, "{}", s[7]);
     // The group of one trace is that trace.
@@ -387,9 +387,12 @@ fn bond_statistics_and_kind_temperatures_agree_with_the_trace() {
     let rms = (all.iter().map(|x| x * x).sum::<f64>() / all.len() as f64).sqrt();
     assert!((f(&b["mean"]["value"]) / mean - 1.0).abs() < 1e-12);
     assert!((f(&b["rms"]["value"]) / rms - 1.0).abs() < 1e-12);
-    // The frames' bonds are among the observed states' (every 4 steps: steps
-    // 0, 20, 40, ... are both), so the run's largest bond is at least theirs.
-    let r0 = 1.4;
+    // The frames at steps 0, 20, 40, ... are observed states too (every 4
+    // steps), so the run's largest bond is at least theirs.
+    // The preset's bond (docs/paper.md, the chain model).
+    let r0 = f(&b["r0"]);
+    assert_eq!(r0, 3.0);
+    assert_eq!(f(&t["chain"]["fene_r0"]), 3.0);
     let max_frames = all
         .iter()
         .cloned()
@@ -401,7 +404,13 @@ fn bond_statistics_and_kind_temperatures_agree_with_the_trace() {
         .map(|o| o.max_bond_stretch)
         .fold(0.0, |a: f64, x: f64| if x > a { x } else { a });
     assert!((f(&b["max_run"]) - max_obs * r0).abs() < 1e-12);
-    assert!(f(&b["max_run"]) >= max_frames * (1.0 - 1e-12));
+    let max_shared = data
+        .bond_frames
+        .iter()
+        .filter(|fr| fr.0 % 20 == 0)
+        .flat_map(|fr| fr.1.iter().cloned())
+        .fold(0.0, |a: f64, x: f64| if x > a { x } else { a });
+    assert!(f(&b["max_run"]) >= max_shared * (1.0 - 1e-12));
     let hist = b["histogram"].as_array().unwrap();
     assert_eq!(hist.len(), 40);
     assert!((hist.iter().map(f).sum::<f64>() - 1.0).abs() < 1e-12);

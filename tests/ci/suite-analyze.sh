@@ -133,4 +133,13 @@ for k in ("nu_rg", "nu_d", "nu_tau_z", "tau_p_exponent"):
 print("   campaign: 4 runs joined from their segments; paper-results.json written")
 PY
 
+echo "-- the committed campaign's checkpoints still resume (format and physics hash)"
+n=0
+for ck in examples/paper/campaign/runs/*/seg-*.ckpt; do
+  [ -e "$ck" ] || continue
+  "$sdpd" resume "$ck" --steps 3 --out "$work/resume-$n.mcap" -q
+  n=$((n + 1))
+done
+echo "   $n checkpoints resumed"
+
 echo "suite-analyze: ok"
