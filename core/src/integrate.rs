@@ -19,7 +19,7 @@ use crate::cells::wrap_coord;
 use crate::error::{Quantity, StepError};
 use crate::exec::{Runner, Serial};
 use crate::math;
-use crate::sdpd;
+use crate::pairs;
 use crate::sim::Sim;
 use crate::storage::Eval;
 
@@ -63,7 +63,7 @@ impl Sim<'_> {
             Ok(())
         })?;
         let (st, mut w) = self.s.split(n, self.nb, Eval::Next);
-        let res = sdpd::forces(&self.params, &self.grid, st, &mut w, next, runner);
+        let res = pairs::forces(&self.params, &self.grid, st, &mut w, next, runner);
         let res = res.and_then(|()| {
             let limit = 10.0 * cfg.eos.sound_speed();
             let limit2 = limit * limit;
@@ -99,7 +99,7 @@ impl Sim<'_> {
         match res {
             Ok(()) => {
                 let s = &mut self.s;
-                sdpd::gather(runner, &s.force_next[..n], &s.slot[..n], &mut s.force[..n]);
+                pairs::gather(runner, &s.force_next[..n], &s.slot[..n], &mut s.force[..n]);
                 core::mem::swap(&mut s.pos, &mut s.pos_next);
                 core::mem::swap(&mut s.vel, &mut s.vel_next);
                 self.step = next;

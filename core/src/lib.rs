@@ -24,7 +24,7 @@
 //! assert_eq!(sim.step_count(), 3);
 //! ```
 //!
-//! Modules are named after the physics: [`kernel`], [`eos`], [`sdpd`] (the pair
+//! Modules are named after the physics: [`kernel`], [`eos`], [`pairs`] (the pair
 //! forces), [`noise`], [`fene`], [`cells`], [`integrate`], [`scene`], [`observe`].
 //! All maths goes through [`math`], the only caller of `libm`/`micromath`.
 
@@ -49,10 +49,10 @@ pub mod kernel;
 pub mod math;
 pub mod noise;
 pub mod observe;
+pub mod pairs;
 pub mod params;
 pub mod preset;
 pub mod scene;
-pub mod sdpd;
 pub mod sim;
 pub mod stats;
 pub mod storage;

@@ -5,7 +5,7 @@
 //! higher. Its covariance per unit time is `alpha I + beta e e^T` (frame of the unit
 //! separation `e`), sampled exactly from a `D`-vector `g` of iid normals as
 //! `sqrt(alpha) g + (sqrt(alpha + beta) - sqrt(alpha)) (g.e) e`. The friction that
-//! each variant pairs with the noise is applied in [`crate::sdpd`].
+//! each variant pairs with the noise is applied in [`crate::pairs`].
 //!
 //! | variant | friction | `(alpha, alpha+beta)` / `(2 kT gamma)` | FDT |
 //! |---|---|---|---|

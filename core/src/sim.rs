@@ -9,8 +9,8 @@ use crate::cells::{CellGrid, min_image, wrap_coord};
 use crate::error::{BuildError, CapacityError};
 use crate::exec::Serial;
 use crate::fene::Bond;
+use crate::pairs::{self, State};
 use crate::params::Params;
-use crate::sdpd::{self, State};
 use crate::storage::{Chain, Eval, Sizes, Slices};
 use crate::{Real, Vec3, math};
 
@@ -338,9 +338,9 @@ pub struct Sim<'a> {
 impl<'a> Sim<'a> {
     fn initial_forces(&mut self) -> Result<(), crate::StepError> {
         let (st, mut w) = self.s.split(self.n, self.nb, Eval::Current);
-        sdpd::forces(&self.params, &self.grid, st, &mut w, self.step, &mut Serial)?;
+        pairs::forces(&self.params, &self.grid, st, &mut w, self.step, &mut Serial)?;
         let (n, s) = (self.n, &mut self.s);
-        sdpd::gather(
+        pairs::gather(
             &mut Serial,
             &s.force_next[..n],
             &s.slot[..n],
@@ -363,7 +363,7 @@ impl<'a> Sim<'a> {
     /// force on `i` (pressure, friction with the current velocities, and the noise
     /// of the current step, identical to the step's draws) as `f(i, j, r_ij, f_ij)`.
     pub fn for_each_pair_force(&self, f: impl FnMut(usize, usize, &Vec3, &Vec3)) {
-        let d = sdpd::Dens {
+        let d = pairs::Dens {
             pterm: &self.s.pterm[..self.n],
             inv_d: &self.s.inv_d[..self.n],
             bins: crate::cells::Bins::first(
@@ -373,20 +373,20 @@ impl<'a> Sim<'a> {
                 self.s.cell_start,
             ),
         };
-        sdpd::pair_forces(&self.params, &self.grid, self.current(), d, self.step, f);
+        pairs::pair_forces(&self.params, &self.grid, self.current(), d, self.step, f);
     }
 
     /// Visit every bond of the current state with its FENE force on `a` as
     /// `f(a, b, r_ab, f_ab)`.
     pub fn for_each_bond_force(&self, f: impl FnMut(usize, usize, &Vec3, &Vec3)) {
         // Bonds of a built or stepped state are shorter than R0.
-        let _ = sdpd::bond_forces(&self.params, self.current(), self.step, f);
+        let _ = pairs::bond_forces(&self.params, self.current(), self.step, f);
     }
 
     /// Recompute densities (and the cell list) for the current positions.
     pub(crate) fn refresh_density(&mut self) -> Result<(), crate::StepError> {
         let (st, mut w) = self.s.split(self.n, self.nb, Eval::Current);
-        sdpd::density(&self.params, &self.grid, st, &mut w, self.step, &mut Serial)
+        pairs::density(&self.params, &self.grid, st, &mut w, self.step, &mut Serial)
     }
 
     /// The parameters.

@@ -10,7 +10,7 @@
 //! slot there: 193 bytes in f64, 109 in f32.
 
 use crate::fene::Bond;
-use crate::sdpd::{Binning, State, Work};
+use crate::pairs::{Binning, State, Work};
 use crate::{Real, Vec3};
 
 /// A chain: `len` beads with consecutive ids starting at `first`, bonded in order.
@@ -87,7 +87,7 @@ pub struct Slices<'a> {
 }
 
 /// Which state a force evaluation reads. Its forces go to `force_next`, in the
-/// slots of its binning ([`crate::sdpd::forces`]).
+/// slots of its binning ([`crate::pairs::forces`]).
 #[derive(Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Eval {
     /// The current state.

@@ -1,4 +1,4 @@
-//! The SDPD force field (paper Eq. 1-5 with the corrections of the model
+//! The pair passes of the SDPD force field (paper Eq. 1-5 with the corrections of the model
 //! reference): summation density, equation of state, pressure, viscous friction
 //! and thermal noise per pair, FENE bonds and the body force.
 //!
