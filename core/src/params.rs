@@ -64,16 +64,6 @@ pub struct Config {
     pub seed: u64,
 }
 
-impl Config {
-    /// The reduced-unit single-chain set of the model reference (dx = m = kT = rho0
-    /// = 1, `eta = 5`, `c = 10`, Lucy `h = 2.7`, `R0 = 1.4`, `k = 50 kT/R0^2`,
-    /// `dt = 0.015`, below the sound limit with thermal speeds) in a 3D box of `n`
-    /// lattice sites per side.
-    pub fn reduced(n: u32) -> Self {
-        crate::preset::reduced(3, [n, n, n], BodyForce::None, 2.7)
-    }
-}
-
 /// Validated parameters with derived constants.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {

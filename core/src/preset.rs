@@ -59,6 +59,16 @@ const fn lattice(n: [u32; 3], dx: Real, chains: u32, beads: u32, placement: Plac
     }
 }
 
+impl Config {
+    /// The reduced-unit single-chain set of the model reference (dx = m = kT = rho0
+    /// = 1, `eta = 5`, `c = 10`, Lucy `h = 2.7`, `R0 = 1.4`, `k = 50 kT/R0^2`,
+    /// `dt = 0.015`, below the sound limit with thermal speeds) in a 3D box of `n`
+    /// lattice sites per side.
+    pub fn reduced(n: u32) -> Self {
+        reduced(3, [n, n, n], BodyForce::None, 2.7)
+    }
+}
+
 /// Reduced-unit parameters (model reference, section 7) for a lattice `n` in `dim`
 /// dimensions.
 pub(crate) const fn reduced(dim: u8, n: [u32; 3], body: BodyForce, support: Real) -> Config {
