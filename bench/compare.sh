@@ -42,7 +42,7 @@ lammps_version="$("$lmp" -h | sed -n 's/^Large-scale Atomic\/Molecular Massively
 build() { # $@: extra cargo args; prints the path of the bench executable
   local log="$1"
   shift
-  cargo build --release -p sdpd-examples --example bench --message-format=json-render-diagnostics "$@" 2>"$log" |
+  cargo build --release -p sdpd-cli --example bench --message-format=json-render-diagnostics "$@" 2>"$log" |
     "$py" -c '
 import json, sys
 for line in sys.stdin:
@@ -196,7 +196,7 @@ echo "not single-core (for reference):"
 row cont-2 "LAMMPS, 2 MPI ranks (continuity)"
 echo
 echo "commands:"
-echo "  sdpd:   cargo build --release -p sdpd-examples --example bench [--features f32,sdpd-cli/f32] (native: RUSTFLAGS='-C target-cpu=native'); bench --steps $SDPD_STEPS --n $N (row \"$ROW\")"
+echo "  sdpd:   cargo build --release -p sdpd-cli --example bench [--features f32,sdpd-cli/f32] (native: RUSTFLAGS='-C target-cpu=native'); bench --steps $SDPD_STEPS --n $N (row \"$ROW\")"
 echo "  LAMMPS: OMP_NUM_THREADS=1 LD_LIBRARY_PATH=bench/.venv/lib ${lmp#"$PWD"/} -in bench/lammps/fluid44.lmp -var n $N -var skin $SKIN -var warmup $LMP_WARMUP -var steps $LMP_STEPS -var density cont|sum"
 echo "          (2 ranks: bench/.venv/bin/mpirun -np 2 lmp ...)"
 echo "logs and raw results: $out/"

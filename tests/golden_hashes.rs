@@ -65,11 +65,11 @@ pub fn golden_scene() -> Result<&'static sdpd::preset::Scene, GoldenError> {
     sdpd::preset::find("golden").ok_or(GoldenError::NoPreset)
 }
 
-/// Build the golden scene in `slices` (at least `golden_scene()?.sizes()`), run
+/// Build the golden scene in `store` (at least `golden_scene()?.sizes()`), run
 /// [`GOLDEN_STEPS`] steps and return the state hash.
-pub fn golden_run(slices: sdpd::Slices<'_>) -> Result<u64, GoldenError> {
+pub fn golden_run(store: sdpd::View<'_>) -> Result<u64, GoldenError> {
     let scene = golden_scene()?;
-    let mut sim = scene.build(slices).map_err(GoldenError::Setup)?;
+    let mut sim = scene.build(store).map_err(GoldenError::Setup)?;
     sim.run(GOLDEN_STEPS).map_err(GoldenError::Step)?;
     Ok(sim.state_hash())
 }

@@ -10,10 +10,11 @@
 //!
 //! `lambda = 1/2` is velocity Verlet with the velocity-dependent forces evaluated at
 //! the half-step velocity. The noise of step `n` is keyed by `n` (the step being
-//! computed), time is `t = step * dt` with an integer step counter. The new state
-//! is computed into the spare buffers (the new forces in the slots of the step's
-//! binning) and moved in only when every check passed, so a failed step leaves the
-//! last good state in place.
+//! computed), time is `t = step * dt` with an integer step counter (see
+//! [`Sim::time`] for a time step changed on the way). The new state is computed into
+//! the scratch buffers (the new forces in the slots of the step's binning) and moved
+//! into the state only when every check passed, so a failed step leaves the last
+//! good state in place.
 
 use crate::cells::wrap_coord;
 use crate::error::{Quantity, StepError};
@@ -21,7 +22,7 @@ use crate::exec::{Runner, Serial};
 use crate::math;
 use crate::pairs;
 use crate::sim::Sim;
-use crate::storage::Eval;
+use crate::storage::{Eval, split};
 
 impl Sim<'_> {
     /// Advance one time step.
@@ -32,16 +33,16 @@ impl Sim<'_> {
     /// Advance one time step, running the pair passes with `runner`. Any runner
     /// that keeps the [`Runner`] contract gives the same bits as [`Sim::step`].
     pub fn step_with<R: Runner>(&mut self, runner: &mut R) -> Result<(), StepError> {
-        let next = self.step + 1;
-        let cfg = *self.params.config();
-        let inv_m = *self.params.inv_mass();
+        let next = self.step_count() + 1;
+        let cfg = *self.run.params.config();
+        let inv_m = *self.run.params.inv_mass();
         let (dt, lam) = (cfg.dt, cfg.lambda);
         let half_dt2 = 0.5 * dt * dt;
         let dim = cfg.dim as usize;
-        let n = self.n;
-        let s = &mut self.s;
-        let (pos, vel, force, kind, id) = (&*s.pos, &*s.vel, &*s.force, &*s.kind, &*s.id);
-        let out = (&mut s.pos_next[..n], &mut s.vel_next[..n]);
+        let n = self.len();
+        let (st, sc) = (&self.st, &mut self.sc);
+        let (pos, vel, force, kind, id) = (&*st.pos, &*st.vel, &*st.force, &*st.kind, &*st.id);
+        let out = (&mut sc.pos_next[..n], &mut sc.vel_next[..n]);
         runner.for_chunks(out, |start, (pos_next, vel_next)| {
             for (k, (xo, vo)) in pos_next.iter_mut().zip(vel_next).enumerate() {
                 let i = start + k;
@@ -62,15 +63,22 @@ impl Sim<'_> {
             }
             Ok(())
         })?;
-        let (st, mut w) = self.s.split(n, self.nb, Eval::Next);
-        let res = pairs::forces(&self.params, &self.grid, st, &mut w, next, runner);
+        let (input, mut w) = split(&self.st, &mut self.sc, Eval::Next);
+        let res = pairs::forces(
+            &self.run.params,
+            &self.run.grid,
+            input,
+            &mut w,
+            next,
+            runner,
+        );
         let res = res.and_then(|()| {
             let limit = 10.0 * cfg.eos.sound_speed();
             let limit2 = limit * limit;
-            let s = &mut self.s;
-            let (vel, force, force_next) = (&*s.vel, &*s.force, &*s.force_next);
-            let (kind, id, slot) = (&*s.kind, &*s.id, &*s.slot);
-            runner.for_chunks(&mut s.vel_next[..n], |start, vel_next| {
+            let (st, sc) = (&self.st, &mut self.sc);
+            let (vel, force, force_next) = (&*st.vel, &*st.force, &*sc.force_next);
+            let (kind, id, slot) = (&*st.kind, &*st.id, &*sc.slot);
+            runner.for_chunks(&mut sc.vel_next[..n], |start, vel_next| {
                 for (k, vo) in vel_next.iter_mut().enumerate() {
                     let i = start + k;
                     let h = 0.5 * dt * inv_m[kind[i] as usize];
@@ -98,11 +106,22 @@ impl Sim<'_> {
         });
         match res {
             Ok(()) => {
-                let s = &mut self.s;
-                pairs::gather(runner, &s.force_next[..n], &s.slot[..n], &mut s.force[..n]);
-                core::mem::swap(&mut s.pos, &mut s.pos_next);
-                core::mem::swap(&mut s.vel, &mut s.vel_next);
-                self.step = next;
+                // Move the new state in: forces to particle order, positions and
+                // velocities as they are.
+                let (st, sc) = (&mut self.st, &self.sc);
+                let (force_next, slot) = (&*sc.force_next, &*sc.slot);
+                let (pos_next, vel_next) = (&*sc.pos_next, &*sc.vel_next);
+                let out = (&mut st.force[..n], (&mut st.pos[..n], &mut st.vel[..n]));
+                let Ok(()) = runner.for_chunks(out, |first, (force, (pos, vel))| {
+                    for (k, f) in force.iter_mut().enumerate() {
+                        *f = force_next[slot[first + k] as usize];
+                    }
+                    let m = pos.len();
+                    pos.copy_from_slice(&pos_next[first..first + m]);
+                    vel.copy_from_slice(&vel_next[first..first + m]);
+                    Ok::<(), core::convert::Infallible>(())
+                });
+                self.st.counts.step = next;
                 Ok(())
             }
             Err(e) => {

@@ -2,11 +2,14 @@
 //!
 //! Smoothed Dissipative Particle Dynamics (Español & Revenga 2003) for polymer
 //! chains and polymer solutions, after Litvinov, Xie, Hu, Adams & Ellero,
-//! *Fluids* 2016, 1, 7: a fixed-capacity, allocation-free, `no_std` engine whose
-//! trajectories are bit-identical on every target.
+//! *Fluids* 2016, 1, 7: a fixed-capacity, `no_std` engine whose trajectories are
+//! bit-identical on every target. Storage ([`storage`]) is owned const-generic
+//! arrays ([`Store`]) or, with the `alloc` feature, boxed slices sized at run time
+//! (`HeapStore`); the engine itself never allocates.
 //!
 //! ```
-//! use sdpd::{Builder, Config, Owned, Params, scene::{Lattice, Placement}};
+//! use sdpd::{Builder, Config, Params, Store, scene::{Lattice, Placement}};
+//! use std::sync::Mutex;
 //!
 //! let mut cfg = Config::reduced(9);
 //! cfg.seed = 3;
@@ -15,9 +18,10 @@
 //!     n: [9, 9, 9], dx: 1.0, jitter: 0.05, solvent_kind: 0, bead_kind: 1,
 //!     chains: 1, beads: 5, placement: Placement::Spread,
 //! };
-//! // 729 particles, 27 cells, 4 bonds, 1 chain.
-//! let mut store: Box<Owned<729, 27, 4, 1>> = Box::new(Owned::new());
-//! let mut b = Builder::new(params, store.slices()).unwrap();
+//! // 729 particles, 27 cells, 4 bonds, 1 chain, in a static (never on the stack).
+//! static STORE: Mutex<Store<729, 27, 4, 1>> = Mutex::new(Store::new());
+//! let mut store = STORE.lock().unwrap();
+//! let mut b = Builder::new(params, store.view()).unwrap();
 //! scene.populate(&mut b, cfg.kt).unwrap();
 //! let mut sim = b.build().unwrap();
 //! sim.run(3).unwrap();
@@ -25,19 +29,23 @@
 //! ```
 //!
 //! Modules are named after the physics: [`kernel`], [`eos`], [`pairs`] (the pair
-//! forces), [`noise`], [`fene`], [`cells`], [`integrate`], [`scene`], [`observe`].
+//! forces), [`noise`], [`fene`], [`cells`], [`integrate`], [`scene`], [`observe`],
+//! and [`analytic`], the exact answers the tests and analyses use.
 //! All maths goes through [`math`], the only caller of `libm`/`micromath`.
 
 #![no_std]
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+#[cfg(feature = "alloc")]
+extern crate alloc;
 #[cfg(feature = "std")]
 extern crate std;
 
 #[cfg(all(feature = "micromath", not(feature = "f32")))]
 compile_error!("the `micromath` feature needs `f32`");
 
+pub mod analytic;
 pub mod cells;
 pub mod eos;
 pub mod error;
@@ -91,7 +99,9 @@ pub use error::{BuildError, CapacityError, ParamError, Quantity, StepError};
 pub use exec::{PairPass, Runner, Serial};
 pub use params::{BodyForce, Config, Limits, MAX_KINDS, Params};
 pub use sim::{Builder, Particle, Sim};
-pub use storage::{Chain, Owned, Sizes, Slices};
+#[cfg(feature = "alloc")]
+pub use storage::HeapStore;
+pub use storage::{Chain, Sizes, Storage, Store, StoreInner, View};
 
 /// Crate version.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

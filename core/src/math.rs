@@ -68,6 +68,25 @@ pub fn sqrt_f64(x: f64) -> f64 {
     }
 }
 
+/// `x^y` in `f64` whatever the build's precision, for analytic answers that never
+/// feed a trajectory: the standard library's with the `std` feature (the hosted
+/// frontends), else libm's.
+///
+/// ```
+/// assert_eq!(sdpd::math::pow_f64(2.0, 10.0), 1024.0);
+/// ```
+#[inline(always)]
+pub fn pow_f64(x: f64, y: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.powf(y)
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::pow(x, y)
+    }
+}
+
 /// Largest integer value not greater than `x`.
 #[inline(always)]
 pub fn floor(x: Real) -> Real {

@@ -219,37 +219,6 @@ pub fn profile(sim: &Sim<'_>, slabs: &mut [Slab]) {
     }
 }
 
-/// The Newtonian reverse-Poiseuille profile at `y` for viscosity `eta` and mass
-/// density `rho`: `v_x = (rho g / 2 eta) y (L/2 - y)` on `[0, L/2]`, mirrored with the
-/// opposite sign on `[L/2, L]`; `v_max = rho g L^2 / (32 eta)`.
-///
-/// ```
-/// let v = sdpd::observe::rpf_vx(1.0, 2.0, 1.0, 8.0, 2.0);
-/// assert_eq!(v, 4.0); // rho g / (2 eta) * y (L/2 - y) = 1 * 2 * 2
-/// assert_eq!(sdpd::observe::rpf_vx(1.0, 2.0, 1.0, 8.0, 6.0), -v);
-/// ```
-pub fn rpf_vx(rho: Real, g: Real, eta: Real, l: Real, y: Real) -> Real {
-    let a = rho * g / (2.0 * eta);
-    let h = 0.5 * l;
-    if y <= h {
-        a * y * (h - y)
-    } else {
-        -a * (y - h) * (l - y)
-    }
-}
-
-/// [`rpf_vx`] for the parameters of a scene (`rho = rho0`, `L = Ly`); zero without
-/// a reverse-Poiseuille body force or with zero viscosity.
-pub fn rpf_newtonian_vx(params: &crate::Params, y: Real) -> Real {
-    let c = params.config();
-    match c.body {
-        crate::BodyForce::ReversePoiseuille { g } if c.eta > 0.0 => {
-            rpf_vx(c.eos.rho0, g, c.eta, c.box_len[1], y)
-        }
-        _ => 0.0,
-    }
-}
-
 /// The Irving-Kirkwood pressure tensor of one slab along `y`, in parts.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StressSlab {

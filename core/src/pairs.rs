@@ -61,7 +61,7 @@ impl Binning<'_> {
 
 /// Read-only particle state of one force evaluation.
 #[derive(Clone, Copy)]
-pub(crate) struct State<'s> {
+pub(crate) struct Input<'s> {
     pub id: &'s [u32],
     pub kind: &'s [u8],
     pub pos: &'s [Vec3],
@@ -158,7 +158,7 @@ fn fill<T: Copy + Send + Sync, R: Runner>(runner: &mut R, vals: &mut [T], v: T) 
 pub(crate) fn density<R: Runner>(
     p: &Params,
     grid: &CellGrid,
-    st: State<'_>,
+    st: Input<'_>,
     w: &mut Work<'_>,
     step: u64,
     runner: &mut R,
@@ -243,7 +243,7 @@ const CENTRAL: u8 = 2;
 pub(crate) fn forces<R: Runner>(
     p: &Params,
     grid: &CellGrid,
-    st: State<'_>,
+    st: Input<'_>,
     w: &mut Work<'_>,
     step: u64,
     runner: &mut R,
@@ -303,7 +303,7 @@ pub(crate) struct Dens<'s> {
 struct ForcePass<'s> {
     p: &'s Params,
     grid: &'s CellGrid,
-    st: State<'s>,
+    st: Input<'s>,
     d: Dens<'s>,
     step: u64,
 }
@@ -349,7 +349,7 @@ impl PairPass for ForcePass<'_> {
 pub(crate) fn pair_forces<S: FnMut(usize, usize, &Vec3, &Vec3)>(
     p: &Params,
     grid: &CellGrid,
-    st: State<'_>,
+    st: Input<'_>,
     d: Dens<'_>,
     step: u64,
     mut sink: S,
@@ -484,7 +484,7 @@ fn pairs<
 /// Add the bond forces to `force` (slot order, `slot` the slot of each particle).
 fn bonds(
     p: &Params,
-    st: State<'_>,
+    st: Input<'_>,
     force: &mut [Vec3],
     slot: &[u32],
     step: u64,
@@ -499,7 +499,7 @@ fn bonds(
 /// `sink(a, b, r_ab, f_ab)`; fails at the first bond at or beyond `R0`.
 pub(crate) fn bond_forces<S: FnMut(usize, usize, &Vec3, &Vec3)>(
     p: &Params,
-    st: State<'_>,
+    st: Input<'_>,
     step: u64,
     mut sink: S,
 ) -> Result<(), StepError> {
@@ -525,7 +525,7 @@ pub(crate) fn bond_forces<S: FnMut(usize, usize, &Vec3, &Vec3)>(
 }
 
 /// Add the body force to `force` (slot order, `order` the particle of each slot).
-fn body(p: &Params, st: State<'_>, force: &mut [Vec3], order: &[u32]) {
+fn body(p: &Params, st: Input<'_>, force: &mut [Vec3], order: &[u32]) {
     let cfg = p.config();
     let slots = force.iter_mut().zip(order).map(|(f, &i)| (f, i as usize));
     match cfg.body {

@@ -295,9 +295,9 @@ impl Scene {
         Ok(self.lattice.sizes(p.cells()))
     }
 
-    /// Build the scene in `slices` (at least [`Scene::sizes`]): lattice, chains,
+    /// Build the scene in `store` (at least [`Scene::sizes`]): lattice, chains,
     /// Maxwell velocities at `config.kt`, initial forces.
-    pub fn build<'a>(&self, slices: crate::Slices<'a>) -> Result<crate::Sim<'a>, SetupError> {
-        self.lattice.build(self.params()?, slices, self.config.kt)
+    pub fn build<'a>(&self, store: crate::View<'a>) -> Result<crate::Sim<'a>, SetupError> {
+        self.lattice.build(self.params()?, store, self.config.kt)
     }
 }

@@ -225,15 +225,15 @@ impl Lattice {
         Ok(())
     }
 
-    /// Build the scene under `params` in `slices` (at least [`Lattice::sizes`]):
+    /// Build the scene under `params` in `store` (at least [`Lattice::sizes`]):
     /// [`Lattice::populate`] with Maxwell velocities at `kt`, then initial forces.
     pub fn build<'a>(
         &self,
         params: crate::Params,
-        slices: crate::Slices<'a>,
+        store: crate::View<'a>,
         kt: Real,
     ) -> Result<crate::Sim<'a>, SetupError> {
-        let mut b = Builder::new(params, slices).map_err(SetupError::Build)?;
+        let mut b = Builder::new(params, store).map_err(SetupError::Build)?;
         self.populate(&mut b, kt).map_err(SetupError::Scene)?;
         b.build().map_err(SetupError::Build)
     }

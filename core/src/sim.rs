@@ -9,9 +9,9 @@ use crate::cells::{CellGrid, min_image, wrap_coord};
 use crate::error::{BuildError, CapacityError};
 use crate::exec::Serial;
 use crate::fene::Bond;
-use crate::pairs::{self, State};
-use crate::params::Params;
-use crate::storage::{Chain, Eval, Sizes, Slices};
+use crate::pairs::{self, Input};
+use crate::params::{Limits, Params};
+use crate::storage::{Chain, Counts, Eval, Run, ScratchView, Sizes, StateView, View, split};
 use crate::{Real, Vec3, math};
 
 /// One particle to add.
@@ -32,7 +32,7 @@ pub struct Particle {
 pub struct Builder<'a> {
     pub(crate) params: Params,
     pub(crate) grid: CellGrid,
-    pub(crate) s: Slices<'a>,
+    pub(crate) s: View<'a>,
     pub(crate) n: usize,
     pub(crate) nb: usize,
     pub(crate) nc: usize,
@@ -52,21 +52,16 @@ impl Params {
 }
 
 impl<'a> Builder<'a> {
-    /// Start building in the given storage. Fails when the per-particle slices differ
-    /// in length or there are fewer cell slots than [`Params::cells`].
-    pub fn new(params: Params, s: Slices<'a>) -> Result<Self, BuildError> {
-        if let Some((field, len)) = s.mismatch() {
-            return Err(BuildError::Storage {
-                field,
-                len,
-                needed: s.id.len(),
-            });
-        }
+    /// Start building in the given storage ([`crate::StoreInner::view`]), which
+    /// forgets the simulation built in it before. Fails when it has fewer cell slots
+    /// than [`Params::cells`].
+    pub fn new(params: Params, s: View<'a>) -> Result<Self, BuildError> {
+        *s.run = None;
         let grid = params.grid();
-        if s.cell_start.len() < grid.cells() {
+        if s.sc.cell_start.len() < grid.cells() {
             return Err(BuildError::Storage {
                 field: "cell_start",
-                len: s.cell_start.len(),
+                len: s.sc.cell_start.len(),
                 needed: grid.cells(),
             });
         }
@@ -103,30 +98,30 @@ impl<'a> Builder<'a> {
     /// Add a particle; when full, it is handed back.
     /// At most [`crate::storage::MAX_PARTICLES`] fit, whatever the storage.
     pub fn add_particle(&mut self, p: Particle) -> Result<(), CapacityError<Particle>> {
-        if self.n == self.s.id.len() || self.n == crate::storage::MAX_PARTICLES {
+        if self.n == self.s.st.id.len() || self.n == crate::storage::MAX_PARTICLES {
             return Err(CapacityError {
                 item: p,
                 capacity: self.n,
             });
         }
         let i = self.n;
-        self.s.id[i] = p.id;
-        self.s.kind[i] = p.kind;
-        self.s.pos[i] = p.pos;
-        self.s.vel[i] = p.vel;
+        self.s.st.id[i] = p.id;
+        self.s.st.kind[i] = p.kind;
+        self.s.st.pos[i] = p.pos;
+        self.s.st.vel[i] = p.vel;
         self.n += 1;
         Ok(())
     }
 
     /// Add a FENE bond between two particle ids; when full, it is handed back.
     pub fn add_bond(&mut self, b: Bond) -> Result<(), CapacityError<Bond>> {
-        if self.nb == self.s.bonds.len() {
+        if self.nb == self.s.st.bonds.len() {
             return Err(CapacityError {
                 item: b,
                 capacity: self.nb,
             });
         }
-        self.s.bonds[self.nb] = b;
+        self.s.st.bonds[self.nb] = b;
         self.nb += 1;
         Ok(())
     }
@@ -136,38 +131,38 @@ impl<'a> Builder<'a> {
     /// the chain is handed back.
     pub fn add_chain(&mut self, c: Chain) -> Result<(), CapacityError<Chain>> {
         let bonds = c.len.saturating_sub(1) as usize;
-        if self.nc == self.s.chains.len() {
+        if self.nc == self.s.st.chains.len() {
             return Err(CapacityError {
                 item: c,
                 capacity: self.nc,
             });
         }
-        if self.nb + bonds > self.s.bonds.len() {
+        if self.nb + bonds > self.s.st.bonds.len() {
             return Err(CapacityError {
                 item: c,
-                capacity: self.s.bonds.len(),
+                capacity: self.s.st.bonds.len(),
             });
         }
         for k in 0..bonds as u32 {
-            self.s.bonds[self.nb] = Bond {
+            self.s.st.bonds[self.nb] = Bond {
                 a: c.first + k,
                 b: c.first + k + 1,
             };
             self.nb += 1;
         }
-        self.s.chains[self.nc] = c;
+        self.s.st.chains[self.nc] = c;
         self.nc += 1;
         Ok(())
     }
 
     /// Velocities added so far, in insertion order.
     pub fn velocities_mut(&mut self) -> &mut [Vec3] {
-        &mut self.s.vel[..self.n]
+        &mut self.s.st.vel[..self.n]
     }
 
     /// Kinds added so far, in insertion order.
     pub fn kinds(&self) -> &[u8] {
-        &self.s.kind[..self.n]
+        &self.s.st.kind[..self.n]
     }
 
     /// Remove the mean momentum: `v_i -= P / M`.
@@ -176,13 +171,13 @@ impl<'a> Builder<'a> {
         let mut p = Vec3::zeros();
         let mut m = 0.0;
         for i in 0..self.n {
-            let mi = masses[(self.s.kind[i] as usize) % masses.len()];
-            p += self.s.vel[i] * mi;
+            let mi = masses[(self.s.st.kind[i] as usize) % masses.len()];
+            p += self.s.st.vel[i] * mi;
             m += mi;
         }
         if m > 0.0 {
             let u = p / m;
-            for v in &mut self.s.vel[..self.n] {
+            for v in &mut self.s.st.vel[..self.n] {
                 *v -= u;
             }
         }
@@ -212,7 +207,7 @@ impl<'a> Builder<'a> {
         let n = self.n;
         let cfg = *self.params.config();
         self.sort_by_id();
-        let s = &mut self.s;
+        let s = &mut self.s.st;
         for i in 0..n {
             if i > 0 && s.id[i] == s.id[i - 1] {
                 return Err(BuildError::DuplicateId(s.id[i]));
@@ -272,18 +267,21 @@ impl<'a> Builder<'a> {
                 len: c.len,
             };
         }
-        let mut sim = Sim {
-            params: self.params,
-            grid: self.grid,
-            s: self.s,
+        let View { run, st, sc } = self.s;
+        *st.counts = Counts {
+            step,
             n,
             nb: self.nb,
             nc: self.nc,
-            step,
         };
+        let run = run.insert(Run {
+            params: self.params,
+            grid: self.grid,
+        });
+        let mut sim = Sim { run, st, sc };
         match forces {
             Some(f) => {
-                sim.s.force[..n].copy_from_slice(f);
+                sim.st.force[..n].copy_from_slice(f);
                 sim.refresh_density()?;
             }
             None => sim.initial_forces()?,
@@ -295,21 +293,21 @@ impl<'a> Builder<'a> {
     /// ids), using `order` as the permutation.
     fn sort_by_id(&mut self) {
         let n = self.n;
-        let s = &mut self.s;
-        for (k, o) in s.order[..n].iter_mut().enumerate() {
+        let (s, order) = (&mut self.s.st, &mut *self.s.sc.order);
+        for (k, o) in order[..n].iter_mut().enumerate() {
             *o = k as u32;
         }
         let ids = &s.id[..n];
-        s.order[..n].sort_unstable_by_key(|&k| (ids[k as usize], k));
+        order[..n].sort_unstable_by_key(|&k| (ids[k as usize], k));
         // Apply new[j] = old[order[j]] cycle by cycle.
         for i in 0..n {
-            if s.order[i] as usize == i {
+            if order[i] as usize == i {
                 continue;
             }
             let mut j = i;
             loop {
-                let k = s.order[j] as usize;
-                s.order[j] = j as u32;
+                let k = order[j] as usize;
+                order[j] = j as u32;
                 if k == i {
                     break;
                 }
@@ -323,39 +321,47 @@ impl<'a> Builder<'a> {
     }
 }
 
-/// A running simulation over fixed storage. Particles are held in increasing id order.
+/// A running simulation over fixed storage. Particles are held in increasing id
+/// order. It borrows its store ([`crate::StoreInner`]), which keeps everything the
+/// simulation is: dropping a `Sim` loses nothing, [`crate::StoreInner::sim`] finds
+/// it again where it was left.
 #[derive(Debug)]
 pub struct Sim<'a> {
-    pub(crate) params: Params,
-    pub(crate) grid: CellGrid,
-    pub(crate) s: Slices<'a>,
-    pub(crate) n: usize,
-    pub(crate) nb: usize,
-    pub(crate) nc: usize,
-    pub(crate) step: u64,
+    pub(crate) run: &'a mut Run,
+    pub(crate) st: StateView<'a>,
+    pub(crate) sc: ScratchView<'a>,
 }
 
 impl<'a> Sim<'a> {
     fn initial_forces(&mut self) -> Result<(), crate::StepError> {
-        let (st, mut w) = self.s.split(self.n, self.nb, Eval::Current);
-        pairs::forces(&self.params, &self.grid, st, &mut w, self.step, &mut Serial)?;
-        let (n, s) = (self.n, &mut self.s);
+        let step = self.st.counts.step;
+        let (input, mut w) = split(&self.st, &mut self.sc, Eval::Current);
+        pairs::forces(
+            &self.run.params,
+            &self.run.grid,
+            input,
+            &mut w,
+            step,
+            &mut Serial,
+        )?;
+        let n = self.len();
         pairs::gather(
             &mut Serial,
-            &s.force_next[..n],
-            &s.slot[..n],
-            &mut s.force[..n],
+            &self.sc.force_next[..n],
+            &self.sc.slot[..n],
+            &mut self.st.force[..n],
         );
         Ok(())
     }
 
-    fn current(&self) -> State<'_> {
-        State {
-            id: &self.s.id[..self.n],
-            kind: &self.s.kind[..self.n],
-            pos: &self.s.pos[..self.n],
-            vel: &self.s.vel[..self.n],
-            bonds: &self.s.bonds[..self.nb],
+    fn current(&self) -> Input<'_> {
+        let Counts { n, nb, .. } = *self.st.counts;
+        Input {
+            id: &self.st.id[..n],
+            kind: &self.st.kind[..n],
+            pos: &self.st.pos[..n],
+            vel: &self.st.vel[..n],
+            bonds: &self.st.bonds[..nb],
         }
     }
 
@@ -363,35 +369,46 @@ impl<'a> Sim<'a> {
     /// force on `i` (pressure, friction with the current velocities, and the noise
     /// of the current step, identical to the step's draws) as `f(i, j, r_ij, f_ij)`.
     pub fn for_each_pair_force(&self, f: impl FnMut(usize, usize, &Vec3, &Vec3)) {
+        let n = self.len();
+        let sc = &self.sc;
         let d = pairs::Dens {
-            pterm: &self.s.pterm[..self.n],
-            inv_d: &self.s.inv_d[..self.n],
+            pterm: &sc.pterm[..n],
+            inv_d: &sc.inv_d[..n],
             bins: crate::cells::Bins::first(
-                self.n,
-                [self.s.near_x, self.s.near_y, self.s.near_z],
-                self.s.order,
-                self.s.cell_start,
+                n,
+                [sc.near_x, sc.near_y, sc.near_z],
+                sc.order,
+                sc.cell_start,
             ),
         };
-        pairs::pair_forces(&self.params, &self.grid, self.current(), d, self.step, f);
+        let step = self.step_count();
+        pairs::pair_forces(&self.run.params, &self.run.grid, self.current(), d, step, f);
     }
 
     /// Visit every bond of the current state with its FENE force on `a` as
     /// `f(a, b, r_ab, f_ab)`.
     pub fn for_each_bond_force(&self, f: impl FnMut(usize, usize, &Vec3, &Vec3)) {
         // Bonds of a built or stepped state are shorter than R0.
-        let _ = pairs::bond_forces(&self.params, self.current(), self.step, f);
+        let _ = pairs::bond_forces(&self.run.params, self.current(), self.step_count(), f);
     }
 
     /// Recompute densities (and the cell list) for the current positions.
     pub(crate) fn refresh_density(&mut self) -> Result<(), crate::StepError> {
-        let (st, mut w) = self.s.split(self.n, self.nb, Eval::Current);
-        pairs::density(&self.params, &self.grid, st, &mut w, self.step, &mut Serial)
+        let step = self.st.counts.step;
+        let (input, mut w) = split(&self.st, &mut self.sc, Eval::Current);
+        pairs::density(
+            &self.run.params,
+            &self.run.grid,
+            input,
+            &mut w,
+            step,
+            &mut Serial,
+        )
     }
 
     /// The parameters.
     pub fn params(&self) -> &Params {
-        &self.params
+        &self.run.params
     }
 
     /// Replace the parameters of a running simulation (temperature, viscosity, body
@@ -399,26 +416,23 @@ impl<'a> Sim<'a> {
     /// same and every kind in use must keep a mass; forces are recomputed at the
     /// current step with the new parameters.
     pub fn set_params(&mut self, params: Params) -> Result<(), BuildError> {
-        let (old, new) = (self.params.config(), params.config());
-        if new.dim != old.dim || new.box_len != old.box_len || params.grid() != self.grid {
+        let (old, new) = (self.run.params.config(), params.config());
+        if new.dim != old.dim || new.box_len != old.box_len || params.grid() != self.run.grid {
             return Err(BuildError::Param(crate::ParamError::OutOfRange {
                 field: "support",
                 value: new.support as f64,
                 allowed: "the same dimension, box and cell grid as the running simulation",
             }));
         }
-        for i in 0..self.n {
-            if self.s.kind[i] >= new.kinds {
-                return Err(BuildError::UnknownKind {
-                    id: self.s.id[i],
-                    kind: self.s.kind[i],
-                });
+        for (&id, &kind) in self.ids().iter().zip(self.kinds()) {
+            if kind >= new.kinds {
+                return Err(BuildError::UnknownKind { id, kind });
             }
         }
-        let keep = self.params;
-        self.params = params;
+        let keep = *self.run;
+        self.run.params = params;
         if let Err(e) = self.initial_forces() {
-            self.params = keep;
+            *self.run = keep;
             self.initial_forces()?;
             return Err(e.into());
         }
@@ -427,73 +441,73 @@ impl<'a> Sim<'a> {
 
     /// The cell grid.
     pub fn grid(&self) -> &CellGrid {
-        &self.grid
+        &self.run.grid
     }
 
     /// Steps taken (the step counter of the current state).
     pub fn step_count(&self) -> u64 {
-        self.step
+        self.st.counts.step
     }
 
     /// Simulation time `step * dt`.
     pub fn time(&self) -> Real {
-        self.step as Real * self.params.config().dt
+        self.step_count() as Real * self.run.params.config().dt
     }
 
     /// Number of particles.
     pub fn len(&self) -> usize {
-        self.n
+        self.st.counts.n
     }
 
     /// Whether the simulation holds no particle.
     pub fn is_empty(&self) -> bool {
-        self.n == 0
+        self.len() == 0
     }
 
     /// Particle ids, increasing.
     pub fn ids(&self) -> &[u32] {
-        &self.s.id[..self.n]
+        &self.st.id[..self.len()]
     }
 
     /// Particle kinds.
     pub fn kinds(&self) -> &[u8] {
-        &self.s.kind[..self.n]
+        &self.st.kind[..self.len()]
     }
 
     /// Positions, inside `[0, L)` per axis.
     pub fn positions(&self) -> &[Vec3] {
-        &self.s.pos[..self.n]
+        &self.st.pos[..self.len()]
     }
 
     /// Velocities.
     pub fn velocities(&self) -> &[Vec3] {
-        &self.s.vel[..self.n]
+        &self.st.vel[..self.len()]
     }
 
     /// Total forces of the current state (what a checkpoint must save).
     pub fn forces(&self) -> &[Vec3] {
-        &self.s.force[..self.n]
+        &self.st.force[..self.len()]
     }
 
     /// Number densities `d_i` of the current state.
     pub fn densities(&self) -> &[Real] {
-        &self.s.dens[..self.n]
+        &self.sc.dens[..self.len()]
     }
 
     /// Bonds, as storage indices.
     pub fn bonds(&self) -> &[Bond] {
-        &self.s.bonds[..self.nb]
+        &self.st.bonds[..self.st.counts.nb]
     }
 
     /// Chains, as storage index of the first bead and length.
     pub fn chains(&self) -> &[Chain] {
-        &self.s.chains[..self.nc]
+        &self.st.chains[..self.st.counts.nc]
     }
 
     /// Mass of particle `i`.
     #[inline]
     pub fn mass(&self, i: usize) -> Real {
-        self.params.config().masses[self.s.kind[i] as usize]
+        self.run.params.config().masses[self.st.kind[i] as usize]
     }
 
     /// Largest speed of any particle.
@@ -507,7 +521,7 @@ impl<'a> Sim<'a> {
 
     /// Longest bond length.
     pub fn max_bond_length(&self) -> Real {
-        let len = self.params.config().box_len;
+        let len = self.run.params.config().box_len;
         let pos = self.positions();
         let mut r2: Real = 0.0;
         for b in self.bonds() {
@@ -519,8 +533,34 @@ impl<'a> Sim<'a> {
         math::sqrt(r2)
     }
 
+    /// The time-step limits of the current state: `|v|max` its largest speed, the
+    /// longest bond its longest bond ([`Params::limits`]).
+    pub fn limits(&self) -> Limits {
+        self.params()
+            .limits(self.max_speed(), self.max_bond_length())
+    }
+
+    /// The `|v|max` of the limits at the start of a run: the fastest particle (the
+    /// thermal speeds of a built state) plus the peak of the flow that will develop
+    /// ([`crate::analytic::flow_speed`]).
+    pub fn start_speed(&self) -> Real {
+        self.max_speed() + crate::analytic::flow_speed(self.params())
+    }
+
+    /// The time-step limits at the start of a run: `|v|max` from
+    /// [`Sim::start_speed`], the longest bond of the current state.
+    pub fn start_limits(&self) -> Limits {
+        self.params()
+            .limits(self.start_speed(), self.max_bond_length())
+    }
+
     /// The 64-bit state hash (see [`crate::hash`]).
     pub fn state_hash(&self) -> u64 {
-        crate::hash::state_hash(self.step, self.ids(), self.positions(), self.velocities())
+        crate::hash::state_hash(
+            self.step_count(),
+            self.ids(),
+            self.positions(),
+            self.velocities(),
+        )
     }
 }

@@ -8,10 +8,10 @@
 //! cargo run --release -p sdpd-examples --example mixed [-- shuffle]
 //! ```
 
+use sdpd::HeapStore;
 use sdpd::scene::Lattice;
 use sdpd::sim::{Builder, Particle};
 use sdpd::{Config, Params, Sim};
-use sdpd_cli::HeapStore;
 use std::time::Instant;
 
 /// Time 20 steps after 2 of warm-up and print the rate.
@@ -44,7 +44,7 @@ fn main() {
         }
         let mut store = HeapStore::new(sizes);
         let params = Params::new(&cfg).expect("parameters");
-        let mut b = Builder::new(params, store.slices()).expect("storage");
+        let mut b = Builder::new(params, store.view()).expect("storage");
         for k in 0..sim.len() {
             let p = Particle {
                 id: ids[k],

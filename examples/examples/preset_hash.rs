@@ -9,8 +9,8 @@
 //! prints `state-hash: 0x<16 hex>`, then `steps/s: <rate>` (stepping only, not
 //! building).
 
+use sdpd::HeapStore;
 use sdpd::preset;
-use sdpd_cli::HeapStore;
 use std::io::Write;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -37,7 +37,7 @@ fn run(args: &[String]) -> Result<(), String> {
     }
     let sizes = scene.sizes().map_err(|e| e.to_string())?;
     let mut store = HeapStore::new(sizes);
-    let mut sim = scene.build(store.slices()).map_err(|e| e.to_string())?;
+    let mut sim = scene.build(store.view()).map_err(|e| e.to_string())?;
     let t = Instant::now();
     sim.run(steps).map_err(|e| e.to_string())?;
     let secs = t.elapsed().as_secs_f64();

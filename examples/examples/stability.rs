@@ -11,7 +11,7 @@
 //! | body | reverse-Poiseuille `g = 4 c^2/dx`, `eta = 1` | sound with the flow speed; body is `0.25 sqrt(dx/g)` |
 //! | fene | melt of 8-bead (2D) or 9-bead (3D) chains, `k = 1000`, `R0 = 2` | FENE `0.1 * 2 pi/sqrt(2 k_eff/m)` at the longest bond |
 //!
-//! The limits are the ones `sdpd check` prints (`sdpd_cli::setup::start_limits`: the
+//! The limits are the ones `sdpd check` prints (`Sim::start_limits` of the core: the
 //! fastest initial particle plus the flow speed for `|v|max`, the longest bond of the
 //! built state). Every run is `kT = 1`, reduced units (`dx = m = rho0 = 1`), Lucy
 //! `h = 2.7`, Wendland C2 `h = 2.7`, quintic support `3 h_s = 3`; 2D on a 16 x 16
@@ -35,11 +35,11 @@
 //! markdown is printed only. `--smoke` runs a few steps per case (a check that the
 //! generator works, not a map).
 
+use sdpd::HeapStore;
 use sdpd::kernel::KernelKind;
 use sdpd::noise::NoiseVariant;
 use sdpd::scene::{Lattice, Placement};
 use sdpd::{BodyForce, Config, Params, Real, Sim, StepError, observe};
-use sdpd_cli::HeapStore;
 use std::fmt::Write as _;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -223,10 +223,8 @@ fn run(case: &Case) -> Result1 {
     let (mut cfg, lattice) = scene(case);
     let params = Params::new(&cfg).expect("valid scene");
     let mut store = HeapStore::new(lattice.sizes(params.cells()));
-    let mut sim = lattice
-        .build(params, store.slices(), cfg.kt)
-        .expect("scene");
-    let limits = sdpd_cli::setup::start_limits(&sim);
+    let mut sim = lattice.build(params, store.view(), cfg.kt).expect("scene");
+    let limits = sim.start_limits();
     let base = limits.as_array()[case.limit as usize];
     cfg.dt = base * case.multiple as Real;
     let (bname, blim) = limits.binding();

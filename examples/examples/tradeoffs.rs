@@ -29,13 +29,13 @@
 //!   `eta = 0, kT = 0` (Maxwell start at kT = 1), `E = K + sum m u(rho)`, `u` the
 //!   Tait internal energy `int p/rho^2 drho`.
 
+use sdpd::HeapStore;
 use sdpd::kernel::{Kernel, KernelKind};
 use sdpd::noise::{NoiseVariant, NormalMethod};
 use sdpd::observe::{self, Slab};
 use sdpd::scene::Lattice;
 use sdpd::storage::BYTES_PER_PARTICLE;
 use sdpd::{BodyForce, Builder, Config, Params, Real, Sim, Vec3};
-use sdpd_cli::HeapStore;
 use std::fmt::Write as _;
 use std::time::Instant;
 
@@ -152,7 +152,7 @@ fn make<'a>(
     shift: impl Fn([u32; 3]) -> Vec3,
 ) -> Sim<'a> {
     let p = Params::new(cfg).expect("parameters");
-    let mut b = Builder::new(p, store.slices()).expect("storage");
+    let mut b = Builder::new(p, store.view()).expect("storage");
     lat.populate(&mut b, v_kt).expect("scene");
     for (k, v) in b.velocities_mut().iter_mut().enumerate() {
         *v += shift(lat.site(k as u64));
@@ -260,7 +260,7 @@ fn rpf(row: &Row, kt: Real, long: bool) -> (f64, f64, f64) {
     let eta = cfg.eta;
     let start = |s: [u32; 3]| {
         let y = s[1] as Real + 0.5;
-        Vec3::new(observe::rpf_vx(rho, g, eta, l, y), 0.0, 0.0)
+        Vec3::new(sdpd::analytic::rpf_vx(rho, g, eta, l, y), 0.0, 0.0)
     };
     let mut sim = make(&mut store, &mut cfg, &lat, kt, row.dt_frac, start);
     let nu = eta as f64 / rho as f64;
@@ -271,7 +271,7 @@ fn rpf(row: &Row, kt: Real, long: bool) -> (f64, f64, f64) {
     let eta_eff = lattice_viscosity(&cfg);
     let want = |e: f64| -> Vec<f64> {
         (0..LY)
-            .map(|k| observe::rpf_vx(rho, g, e as Real, l, k as Real + 0.5) as f64)
+            .map(|k| sdpd::analytic::rpf_vx(rho, g, e as Real, l, k as Real + 0.5) as f64)
             .collect()
     };
     if kt == 0.0 {

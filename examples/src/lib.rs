@@ -1,9 +1,9 @@
 //! Examples and benchmarks of sdpd live in `examples/`; this library holds what
 //! several of them share.
 
+use sdpd::HeapStore;
 use sdpd::scene::Lattice;
 use sdpd::{Config, Params, Sim, Sizes};
-use sdpd_cli::HeapStore;
 
 /// Build the lattice scene `lattice` under `cfg` in heap storage sized for it, and
 /// hand the simulation and its capacities to `f`.
@@ -15,9 +15,7 @@ pub fn with_lattice<T>(
     let params = Params::new(cfg).expect("parameters");
     let sizes = lattice.sizes(params.cells());
     let mut store = HeapStore::new(sizes);
-    let mut sim = lattice
-        .build(params, store.slices(), cfg.kt)
-        .expect("scene");
+    let mut sim = lattice.build(params, store.view(), cfg.kt).expect("scene");
     f(&mut sim, sizes)
 }
 

@@ -21,8 +21,8 @@
 //! | per bond | ids `u32`, `u32` |
 //! | 8 | FNV-1a 64 of every byte before it |
 
-use crate::HeapStore;
 use crate::error::{Failure, InputContext, Result};
+use sdpd::HeapStore;
 use sdpd::fene::Bond;
 use sdpd::{Builder, Chain, Params, Particle, Real, Sim, Sizes, Vec3};
 use std::path::{Path, PathBuf};
@@ -295,7 +295,7 @@ impl Checkpoint {
     /// The result continues the saved run bit for bit; its state hash is checked.
     pub fn restore<'a>(&self, params: Params, store: &'a mut HeapStore) -> Result<Sim<'a>> {
         let bad = |what: String| Failure::input(format!("checkpoint: {what}"));
-        let mut b = Builder::new(params, store.slices()).map_err(|e| bad(e.to_string()))?;
+        let mut b = Builder::new(params, store.view()).map_err(|e| bad(e.to_string()))?;
         for p in &self.particles {
             b.add_particle(*p).map_err(|e| bad(e.to_string()))?;
         }

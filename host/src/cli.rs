@@ -1,13 +1,14 @@
 //! The `sdpd` command line: `run`, `check`, `scenes`, `inspect`, `resume`.
 
+use crate::VERSION;
 use crate::checkpoint;
 use crate::error::{Code, Failure, InputContext, Result};
 use crate::render::{physics_hash, to_toml};
 use crate::run::{self, Job, Outputs, checkpoint_for, default_trace};
 use crate::scenefile::{self, DtRule, Source, Spec, parse_set};
-use crate::setup::{self, accelerates, bytes, flow_speed, memory_needed, start_limits};
-use crate::{HeapStore, VERSION};
+use crate::setup::{self, accelerates, bytes, memory_needed};
 use clap::{Args, Parser, Subcommand};
+use sdpd::HeapStore;
 use sdpd::{Limits, Params, Real};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -315,7 +316,7 @@ pub fn run_new(
 ) -> Result<()> {
     let mut store = HeapStore::new(sizes);
     let mut sim = setup::build(spec, src, &mut store)?;
-    let limits = start_limits(&sim);
+    let limits = sim.start_limits();
     setup::check_dt(spec, src, &limits, force)?;
     let toml = to_toml(spec);
     let job = Job {
@@ -418,7 +419,7 @@ fn cmd_check(a: &CheckArgs) -> Result<()> {
     let (spec, src, sizes) = load(&a.scene, &sets)?;
     let mut store = HeapStore::new(sizes);
     let mut sim = setup::build(&spec, &src, &mut store)?;
-    let limits: Limits = start_limits(&sim);
+    let limits: Limits = sim.start_limits();
     let (bname, blim) = limits.binding();
     let c = &spec.config;
     let l = &spec.lattice;
@@ -464,11 +465,11 @@ fn cmd_check(a: &CheckArgs) -> Result<()> {
         spec.steps,
         spec.steps as f64 * dt as f64
     );
-    let vflow = flow_speed(sim.params());
+    let vflow = sdpd::analytic::flow_speed(sim.params());
     println!(
         "limits     sound {} (|v|max = {:.4e}: fastest initial particle {:.4e} + flow peak {:.4e}), viscous {}, body-force {}, fene {} (longest bond {:.4e})",
         fmt_limit(limits.sound),
-        setup::start_speed(&sim),
+        sim.start_speed(),
         sim.max_speed(),
         vflow,
         fmt_limit(limits.viscous),

@@ -7,7 +7,6 @@ use crate::error::{Code, Failure, Result};
 use crate::progress::Progress;
 use crate::render::real;
 use crate::scenefile::Spec;
-use crate::setup::current_limits;
 use crate::trace::{End, Meta, Trace, probe_writable};
 use sdpd::{Real, Sim, StepError};
 use std::path::{Path, PathBuf};
@@ -68,7 +67,7 @@ pub fn probe_outputs(out: &Outputs) -> Result<()> {
 fn suggestion(sim: &Sim<'_>, e: &StepError) -> String {
     let c = sim.params().config();
     let dt = c.dt;
-    let limits = current_limits(sim);
+    let limits = sim.limits();
     let (name, lim) = limits.binding();
     // The stability map's safe step for the last good state, when it is below the
     // one that failed.
@@ -167,7 +166,7 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
         if let Some(t) = record(&mut trace, sim, due(o.frames_every, s), obs)? {
             progress.temperature(t as f64);
             temperature.push(t as f64);
-            let (name, lim) = current_limits(sim).binding();
+            let (name, lim) = sim.limits().binding();
             if dt > lim && !warned {
                 warned = true;
                 progress.note(&format!(

@@ -1,12 +1,13 @@
 //! From a validated [`Spec`] to a built simulation: storage sizes checked against
 //! memory before anything is allocated, the build with its errors mapped onto scene
-//! keys, the time-step limits at the start, and `dt_fraction` resolved.
+//! keys, and `dt_fraction` resolved against the time-step limits at the start
+//! (`Sim::start_limits` of the core).
 
-use crate::HeapStore;
 use crate::error::{Failure, Result};
 use crate::scenefile::{DtRule, Source, Spec, file_key};
+use sdpd::HeapStore;
 use sdpd::preset::SetupError;
-use sdpd::{BodyForce, BuildError, Limits, Params, Real, Sim, Sizes};
+use sdpd::{BodyForce, BuildError, Limits, Params, Sim, Sizes};
 
 /// Bytes of host-side buffers per particle on top of the core's storage (trace
 /// frames, checkpoint encoding).
@@ -126,34 +127,8 @@ pub fn build_failure(e: &BuildError, spec: &Spec, src: &Source) -> Failure {
 /// Build the scene into `store`.
 pub fn build<'a>(spec: &Spec, src: &Source, store: &'a mut HeapStore) -> Result<Sim<'a>> {
     spec.core_scene()
-        .build(store.slices())
+        .build(store.view())
         .map_err(|e| setup_failure(&e, spec, src))
-}
-
-/// The peak speed of the flow the scene is driven to: the Newtonian
-/// reverse-Poiseuille profile (core `observe::rpf_newtonian_vx` at `y = Ly/4`), zero
-/// otherwise.
-pub fn flow_speed(p: &Params) -> Real {
-    let ly = p.config().box_len[1];
-    let v = sdpd::observe::rpf_newtonian_vx(p, 0.25 * ly);
-    if v < 0.0 { -v } else { v }
-}
-
-/// The `|v|max` of the limits at the start: the fastest particle of the initial
-/// state (thermal speeds) plus the peak of the flow that will develop.
-pub fn start_speed(sim: &Sim<'_>) -> Real {
-    sim.max_speed() + flow_speed(sim.params())
-}
-
-/// The time-step limits at the start: `|v|max` from [`start_speed`], the longest
-/// bond of the built state.
-pub fn start_limits(sim: &Sim<'_>) -> Limits {
-    sim.params().limits(start_speed(sim), sim.max_bond_length())
-}
-
-/// The time-step limits of the current state (its largest speed and longest bond).
-pub fn current_limits(sim: &Sim<'_>) -> Limits {
-    sim.params().limits(sim.max_speed(), sim.max_bond_length())
 }
 
 /// Resolve `dt_fraction` into `config.dt` with a probe build of the initial state,
@@ -169,7 +144,7 @@ pub fn resolve_within(spec: &mut Spec, src: &Source, limit: u64) -> Result<Sizes
         let binding = {
             let mut probe = HeapStore::new(sizes);
             let sim = build(spec, src, &mut probe)?;
-            start_limits(&sim).binding()
+            sim.start_limits().binding()
         };
         let dt = f * binding.1;
         if !(dt > 0.0 && dt.is_finite()) {

@@ -3,10 +3,10 @@
 //! with the exact discrete-chain formulas
 //! `<X_p^2> = b^2 / (8 N sin^2(p pi / 2N))` and `<Rg^2> = b^2 (N^2 - 1) / (6 N)`.
 
+use sdpd::HeapStore;
 use sdpd::sim::{Builder, Particle};
 use sdpd::storage::Chain;
 use sdpd::{Params, Real, Sizes, Vec3};
-use sdpd_cli::HeapStore;
 use sdpd_cli::analyze::estimate::block_average;
 
 struct Rng(u64);
@@ -41,7 +41,7 @@ fn random_walk_chains_have_the_exact_rouse_amplitudes_and_rg() {
         chains,
     };
     let mut store = HeapStore::new(sizes);
-    let mut b = Builder::new(params, store.slices()).expect("builder");
+    let mut b = Builder::new(params, store.view()).expect("builder");
     let mut rng = Rng(7);
     let mut id = 0u32;
     for c in 0..chains {

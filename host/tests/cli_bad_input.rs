@@ -157,12 +157,12 @@ fn time_step_above_the_binding_limit_needs_force() {
     // The limit named is the core's sound limit at the initial fastest particle
     // plus the flow peak, on the built golden scene.
     let p = sdpd::preset::find("golden").unwrap();
-    let mut store = sdpd_cli::HeapStore::new(p.sizes().unwrap());
-    let sim = p.build(store.slices()).unwrap();
-    let (name, lim) = sdpd_cli::setup::start_limits(&sim).binding();
+    let mut store = sdpd::HeapStore::new(p.sizes().unwrap());
+    let sim = p.build(store.view()).unwrap();
+    let (name, lim) = sim.start_limits().binding();
     assert_eq!(name, "sound");
     assert!(e.contains(&format!("limit {lim:.6e}")), "{e}");
-    let vmax = sim.max_speed() + sdpd_cli::setup::flow_speed(sim.params());
+    let vmax = sim.max_speed() + sdpd::analytic::flow_speed(sim.params());
     assert_eq!(lim, sim.params().limits(vmax, sim.max_bond_length()).sound);
     refused(
         d.path(),

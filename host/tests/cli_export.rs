@@ -4,7 +4,7 @@
 mod common;
 
 use common::{ok, scratch, sdpd, stderr};
-use sdpd_cli::HeapStore;
+use sdpd::HeapStore;
 use std::path::Path;
 
 /// The section of a LAMMPS data file after `title` up to the next section, data lines only.

@@ -5,7 +5,7 @@
 mod common;
 use base64::Engine as _;
 use common::*;
-use sdpd_cli::HeapStore;
+use sdpd::HeapStore;
 use sdpd_cli::checkpoint;
 use sdpd_cli::scenefile::{self, Spec};
 use serde_json::Value;

@@ -2,10 +2,10 @@
 //! addition: every preset gives the same bits (positions, velocities, forces,
 //! densities, state hash) with 1 to 5 threads as with the serial step.
 
+use sdpd::HeapStore;
 use sdpd::exec::{Chunk, PairPass, Part, Runner, run_rest, run_top};
 use sdpd::preset::{self, PRESETS};
 use sdpd::{Params, Sim, StepError};
-use sdpd_cli::HeapStore;
 use sdpd_cli::parallel::{Task, Threads};
 use std::ops::Range;
 use std::sync::Mutex;
@@ -30,7 +30,7 @@ fn run(name: &str, steps: u64, threads: Option<usize>) -> (u64, Vec<u64>) {
 fn run_by<R: Runner>(name: &str, steps: u64, runner: &mut R) -> (u64, Vec<u64>) {
     let scene = preset::find(name).expect("preset");
     let mut store = HeapStore::new(scene.sizes().expect("sizes"));
-    let mut sim = scene.build(store.slices()).expect("build");
+    let mut sim = scene.build(store.view()).expect("build");
     sim.run_with(steps, runner).expect("run");
     fingerprint(&sim)
 }
@@ -138,7 +138,7 @@ fn per_particle_loops_give_the_same_bits_however_they_are_cut() {
 fn blow_up<R: Runner>(name: &str, scale: f64, runner: &mut R) -> (String, u64, (u64, Vec<u64>)) {
     let scene = preset::find(name).expect("preset");
     let mut store = HeapStore::new(scene.sizes().expect("sizes"));
-    let mut sim = scene.build(store.slices()).expect("build");
+    let mut sim = scene.build(store.view()).expect("build");
     let mut cfg = *sim.params().config();
     cfg.dt *= scale as sdpd::Real;
     sim.set_params(Params::new(&cfg).expect("params"))
@@ -256,19 +256,8 @@ fn a_crowded_last_cell_in_storage_with_spare_cell_slots() {
     // pass must report the slot count (not a stale slot), and serial and threaded
     // steps agree bit for bit (or fail alike).
     use sdpd::{Builder, Config, Params, Particle, Real, Vec3};
-    let run = |runner: &mut dyn FnMut(&mut Sim<'_>) -> Result<(), sdpd::StepError>| {
-        let cfg = Config::reduced(9);
-        let params = Params::new(&cfg).expect("parameters");
-        let sizes = sdpd::Sizes {
-            particles: 600,
-            cells: params.cells() + 5,
-            bonds: 0,
-            chains: 0,
-        };
-        let mut store = HeapStore::new(sizes);
-        let slices = store.slices();
-        slices.cell_start.fill(1_000_000);
-        let mut b = Builder::new(params, slices).expect("builder");
+    fn build(params: Params, store: &mut HeapStore) -> Sim<'_> {
+        let mut b = Builder::new(params, store.view()).expect("builder");
         for k in 0..600u32 {
             let (x, y, z) = ((k % 10) as Real, ((k / 10) % 10) as Real, (k / 100) as Real);
             let pos = Vec3::new(8.0 + 0.09 * x, 8.0 + 0.09 * y, 8.0 + 0.15 * z);
@@ -281,7 +270,23 @@ fn a_crowded_last_cell_in_storage_with_spare_cell_slots() {
             })
             .expect("fits");
         }
-        let mut sim = b.build().expect("build");
+        b.build().expect("build")
+    }
+    let run = |runner: &mut dyn FnMut(&mut Sim<'_>) -> Result<(), sdpd::StepError>| {
+        let params = Params::new(&Config::reduced(9)).expect("parameters");
+        // A first simulation on a finer grid leaves its cell starts in the cell
+        // slots past the 27 cells of the second one.
+        let finer = Params::new(&Config::reduced(11)).expect("parameters");
+        assert!(finer.cells() > params.cells());
+        let sizes = sdpd::Sizes {
+            particles: 600,
+            cells: finer.cells(),
+            bonds: 0,
+            chains: 0,
+        };
+        let mut store = HeapStore::new(sizes);
+        build(finer, &mut store).run(1).expect("finer grid");
+        let mut sim = build(params, &mut store);
         let r = runner(&mut sim);
         (format!("{r:?}"), fingerprint(&sim))
     };

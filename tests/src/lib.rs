@@ -1,9 +1,9 @@
 //! Shared helpers of the validation tests: build simulations from a configuration
 //! and a lattice or a particle list, in leaked heap storage (tests only).
 
+use sdpd::HeapStore;
 use sdpd::scene::Lattice;
 use sdpd::{BuildError, Builder, Chain, Config, Params, Particle, Real, Sim, Sizes};
-use sdpd_cli::HeapStore;
 
 /// Storage with the given capacities that lives for the rest of the test.
 pub fn leak(s: Sizes) -> &'static mut HeapStore {
@@ -22,7 +22,7 @@ pub fn lattice_sim(mut cfg: Config, lattice: &Lattice) -> Sim<'static> {
     cfg.dx = lattice.dx;
     let p = Params::new(&cfg).expect("valid parameters");
     let store = leak(lattice.sizes(p.cells()));
-    lattice.build(p, store.slices(), cfg.kt).expect("scene")
+    lattice.build(p, store.view(), cfg.kt).expect("scene")
 }
 
 /// Build a simulation from explicit particles and chains.
@@ -42,7 +42,7 @@ pub fn particle_sim(
         bonds,
         chains: chains.len(),
     });
-    let mut b = Builder::new(p, store.slices())?;
+    let mut b = Builder::new(p, store.view())?;
     for &q in particles {
         b.add_particle(q).expect("capacity");
     }

@@ -115,7 +115,7 @@ fn capacity_errors_hand_the_item_back() {
         bonds: 0,
         chains: 1,
     });
-    let mut b = Builder::new(p, store.slices()).unwrap();
+    let mut b = Builder::new(p, store.view()).unwrap();
     b.add_particle(bead(0, 1.0, 0.0)).unwrap();
     let extra = bead(7, 2.0, 0.5);
     let e = b.add_particle(extra).unwrap_err();
@@ -137,7 +137,7 @@ fn too_few_cells_in_storage_is_an_error() {
         chains: 0,
     });
     assert!(matches!(
-        Builder::new(p, store.slices()),
+        Builder::new(p, store.view()),
         Err(BuildError::Storage {
             field: "cell_start",
             needed: 27,

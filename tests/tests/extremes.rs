@@ -26,9 +26,9 @@
 //! (`errors.rs`); equipartition per noise variant (`equipartition.rs`); energy
 //! conservation to second order at eta = 0, kT = 0 (`conservation.rs`).
 
+use sdpd::HeapStore;
 use sdpd::noise::NoiseVariant;
 use sdpd::{BodyForce, Chain, Config, Params, Particle, Real, Sim, StepError, Vec3, observe};
-use sdpd_cli::HeapStore;
 use sdpd_tests::{SINGLE, block_mean, lattice_sim, particle_sim, reduced_2d, solvent};
 
 /// A 2D fluid of `n x n` lattice sites (jitter 0.05) under the reduced set changed by `f`.
@@ -463,7 +463,7 @@ fn bonds_started_near_r0_snap_back_unless_the_step_overshoots_past_the_partner()
 fn a_melt_without_solvent_runs_bounded() {
     let scene = sdpd::preset::find("melt-2d").expect("melt-2d preset");
     let mut store = HeapStore::new(scene.sizes().expect("sizes"));
-    let mut sim = scene.build(store.slices()).expect("build");
+    let mut sim = scene.build(store.view()).expect("build");
     assert!(
         sim.kinds().iter().all(|&k| k == scene.lattice.bead_kind),
         "all beads"
@@ -561,7 +561,7 @@ fn long_run_1e6_steps_temperature_drift_is_bounded() {
 fn default_scene_runs_1e6_steps() {
     let scene = sdpd::preset::default_scene();
     let mut store = HeapStore::new(scene.sizes().expect("sizes"));
-    let mut sim = scene.build(store.slices()).expect("build");
+    let mut sim = scene.build(store.view()).expect("build");
     let start = std::time::Instant::now();
     for k in 1..=100 {
         sim.run(10_000).expect("no failure in 10^6 steps");

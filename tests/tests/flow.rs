@@ -56,12 +56,12 @@ fn check(dim: u8, noise: NoiseVariant, ly: u32) {
     let mut worst: Real = 0.0;
     let mut peak: Real = 0.0;
     for s in &slabs {
-        let want = observe::rpf_vx(cfg.eos.rho0, g, eta_eff, l, s.y);
+        let want = sdpd::analytic::rpf_vx(cfg.eos.rho0, g, eta_eff, l, s.y);
         worst = worst.max((s.vx - want).abs() / vmax);
         peak = peak.max(s.vx);
     }
     // Lattice rows sit at half-integers: the fastest row is 1/2 from the centre line.
-    let want_peak = observe::rpf_vx(cfg.eos.rho0, g, eta_eff, l, l / 4.0 + 0.5);
+    let want_peak = sdpd::analytic::rpf_vx(cfg.eos.rho0, g, eta_eff, l, l / 4.0 + 0.5);
     println!(
         "{dim}D {noise:?}: d = {d:.5}, eta_eff/eta = {:.4}, worst slab error {:.2}% of v_max, peak {peak:.5} vs {want_peak:.5}",
         eta_eff / cfg.eta,

@@ -4,8 +4,8 @@
 //! builds print (tests/ci/suite-portability.sh). Also: the insertion order of the
 //! particles and chains does not matter, and the seed does.
 
+use sdpd::HeapStore;
 use sdpd::{Builder, Particle, Sim, storage::Chain};
-use sdpd_cli::HeapStore;
 
 include!("../golden_hashes.rs");
 
@@ -41,7 +41,7 @@ fn golden_hash_matches_the_committed_constant() {
     let backend = golden_backend();
     let expected = golden_expected(backend).unwrap();
     let mut st = store();
-    let got = golden_run(st.slices()).unwrap_or_else(|e| panic!("{e}"));
+    let got = golden_run(st.view()).unwrap_or_else(|e| panic!("{e}"));
     // Read by tests/ci/suite-portability.sh (run with --nocapture).
     println!("golden target=x86_64 backend={backend} steps={GOLDEN_STEPS} hash=0x{got:016x}");
     assert!(
@@ -55,7 +55,7 @@ fn golden_hash_matches_the_committed_constant() {
 fn the_insertion_order_does_not_change_the_hash() {
     let scene = golden_scene().unwrap();
     let mut st0 = store();
-    let reference = scene.build(st0.slices()).unwrap();
+    let reference = scene.build(st0.view()).unwrap();
     // The built state at step 0, in id order.
     let parts: Vec<Particle> = (0..reference.len())
         .map(|i| Particle {
@@ -87,7 +87,7 @@ fn the_insertion_order_does_not_change_the_hash() {
     ];
     for (o, order) in orders.iter().enumerate() {
         let mut st = store();
-        let mut b = Builder::new(*reference.params(), st.slices()).unwrap();
+        let mut b = Builder::new(*reference.params(), st.view()).unwrap();
         for &i in order {
             b.add_particle(parts[i]).unwrap();
         }
@@ -116,10 +116,10 @@ fn the_insertion_order_does_not_change_the_hash() {
 fn the_noise_follows_the_rank_of_the_ids_not_their_values() {
     let scene = golden_scene().unwrap();
     let mut st0 = store();
-    let reference = scene.build(st0.slices()).unwrap();
+    let reference = scene.build(st0.view()).unwrap();
     let run_with_ids = |id: &dyn Fn(usize) -> u32| {
         let mut st = store();
-        let mut b = Builder::new(*reference.params(), st.slices()).unwrap();
+        let mut b = Builder::new(*reference.params(), st.view()).unwrap();
         for i in 0..reference.len() {
             b.add_particle(Particle {
                 id: id(i),
@@ -148,7 +148,7 @@ fn the_same_seed_gives_the_same_hash_and_another_seed_another() {
         let mut s = *scene;
         s.config.seed = seed;
         let mut st = store();
-        let mut sim = s.build(st.slices()).unwrap();
+        let mut sim = s.build(st.view()).unwrap();
         run_to_hash(&mut sim)
     };
     let seed = scene.config.seed;

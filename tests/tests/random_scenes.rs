@@ -30,11 +30,11 @@ fn valid_normals() -> Vec<NormalMethod> {
         .filter(|&m| !(sdpd::BACKEND == "micromath" && m == NormalMethod::BoxMuller))
         .collect()
 }
+use sdpd::HeapStore;
 use sdpd::scene::{Lattice, Placement};
 use sdpd::{
     BodyForce, Builder, Chain, Config, ParamError, Params, Particle, Real, Sim, StepError, Vec3,
 };
-use sdpd_cli::HeapStore;
 use sdpd_tests::particle_sim;
 
 /// The model without the box: equation of state, friction, noise, integrator.
@@ -218,7 +218,7 @@ proptest! {
         let (mut cfg, lattice) = config(&m, &g, &x, 1e-3);
         let params = Params::new(&cfg).map_err(|e| TestCaseError::fail(format!("valid rejected: {e}")))?;
         let mut store = HeapStore::new(lattice.sizes(params.cells()));
-        let mut b = Builder::new(params, store.slices())
+        let mut b = Builder::new(params, store.view())
             .map_err(|e| TestCaseError::fail(format!("storage: {e}")))?;
         lattice
             .populate(&mut b, cfg.kt)
@@ -332,7 +332,7 @@ proptest! {
         // Accepted (zero viscosity, a huge dt, a tiny mass, ...): it must build
         // or fail typed, and step into typed errors.
         let mut store = HeapStore::new(lattice.sizes(params.cells()));
-        let mut b = Builder::new(params, store.slices())
+        let mut b = Builder::new(params, store.view())
             .map_err(|e| TestCaseError::fail(format!("storage: {e}")))?;
         if let Err(e) = lattice.populate(&mut b, cfg.kt) {
             prop_assert!(!e.to_string().is_empty());

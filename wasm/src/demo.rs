@@ -331,12 +331,11 @@ pub const NORMALS_NAMES: [&str; NormalMethod::ALL.len()] = {
     out
 };
 
-/// The stability limits of a running simulation at its current speeds and bonds:
-/// the name and value of the binding one.
+/// The stability limits of a running simulation at its current speeds and bonds
+/// plus the peak of the driven flow ([`Sim::start_limits`], as `sdpd check`): the
+/// name and value of the binding one.
 pub fn binding(sim: &Sim<'_>) -> (&'static str, Real) {
-    sim.params()
-        .limits(sim.max_speed(), sim.max_bond_length())
-        .binding()
+    sim.start_limits().binding()
 }
 
 /// What a control does.
@@ -378,7 +377,10 @@ pub fn change(
             }
             let (_, limit) = match sim {
                 Some(s) => binding(s),
-                None => Params::new(&cfg)?.limits(0.0, 0.0).binding(),
+                None => {
+                    let p = Params::new(&cfg)?;
+                    p.limits(sdpd::analytic::flow_speed(&p), 0.0).binding()
+                }
             };
             cfg.dt = value as Real * limit;
         }

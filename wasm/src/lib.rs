@@ -9,20 +9,22 @@
 //!   previous simulation running (a failed step keeps the last good state).
 //! - Arrays are read in place through typed-array views of the wasm memory: the
 //!   `*_ptr` exports give byte addresses, the lengths come from `sdpd_len`,
-//!   `sdpd_bond_count` and so on. Positions move between two buffers at every
-//!   step, so a view must be made again after each step (and after memory growth).
+//!   `sdpd_bond_count` and so on. The arrays stay in place from step to step; a
+//!   view must be made again after memory growth.
 //! - Text results (names, the hex hash) go to `sdpd_text_ptr()`/`sdpd_text_len()`.
 //!
-//! The page is single-threaded: every `static mut` is reached only through these
-//! exports, one call at a time.
+//! Everything lives in one `static`, an `App` behind a mutex, reached only through
+//! one accessor, `app`: the storage with the simulation built in it, the scene, and the buffers
+//! the exports hand out. The page is single-threaded, so the lock is never
+//! contended; the addresses handed out stay valid because the static never moves.
 
 pub mod demo;
 
-use core::ptr::addr_of_mut;
 use demo::{Buf, Change, Fail};
 use sdpd::observe::{self, Slab};
 use sdpd::preset::Scene;
-use sdpd::{Owned, Real, Sim, Sizes};
+use sdpd::{Real, Sizes, Store};
+use std::sync::Mutex;
 
 /// Particle capacity: the largest browser preset (`chain-3d`, 14^3 = 2744) and headroom.
 pub const MAX_PARTICLES: usize = 3072;
@@ -76,51 +78,116 @@ pub mod stat {
     pub const LEN: usize = 20;
 }
 
-static mut STORE: Owned<MAX_PARTICLES, MAX_CELLS, MAX_BONDS, MAX_CHAINS> = Owned::new();
-static mut SIM: Option<Sim<'static>> = None;
-static mut SCENE: Scene = sdpd::preset::PRESETS[0];
-static mut PRESET: u32 = 0;
-static mut MESSAGE: Buf<512> = Buf::new();
-static mut TEXT: Buf<512> = Buf::new();
-static mut BONDS: [u32; 2 * MAX_BONDS] = [0; 2 * MAX_BONDS];
-static mut STATS: [f64; stat::LEN] = [0.0; stat::LEN];
-static mut RG: [f64; MAX_CHAINS] = [0.0; MAX_CHAINS];
-static mut SLABS: [Slab; MAX_SLABS] = [Slab {
-    y: 0.0,
-    vx: 0.0,
-    count: 0,
-    density: [0.0; sdpd::MAX_KINDS],
-}; MAX_SLABS];
-static mut PROFILE: [f64; PROFILE_COLUMNS * MAX_SLABS] = [0.0; PROFILE_COLUMNS * MAX_SLABS];
-
-// SAFETY (for every accessor below): the module runs on one thread and each export
-// runs to completion before the next, so at most one reference to each static is
-// live at a time; `STORE` is borrowed only by the simulation in `SIM`, and only
-// after the previous simulation (and its borrow) was dropped.
-fn sim_slot() -> &'static mut Option<Sim<'static>> {
-    unsafe { &mut *addr_of_mut!(SIM) }
+/// Everything the page keeps between calls.
+struct App {
+    /// Storage, holding the running simulation ([`Store::sim`]).
+    store: Store<MAX_PARTICLES, MAX_CELLS, MAX_BONDS, MAX_CHAINS>,
+    /// The scene of the running simulation, with the controls changed so far.
+    scene: Scene,
+    /// Index of the running browser preset.
+    preset: u32,
+    /// The last error message.
+    message: Buf<512>,
+    /// Text results.
+    text: Buf<512>,
+    /// The bonds as pairs of particle indices.
+    bonds: [u32; 2 * MAX_BONDS],
+    /// The observables of [`sdpd_observe`].
+    stats: [f64; stat::LEN],
+    /// Radius of gyration of each chain.
+    rg: [f64; MAX_CHAINS],
+    /// Slabs of the profile.
+    slabs: [Slab; MAX_SLABS],
+    /// The profile of [`sdpd_profile`].
+    profile: [f64; PROFILE_COLUMNS * MAX_SLABS],
 }
 
-fn scene() -> &'static mut Scene {
-    unsafe { &mut *addr_of_mut!(SCENE) }
+impl App {
+    const fn new() -> Self {
+        App {
+            store: Store::new(),
+            scene: sdpd::preset::PRESETS[0],
+            preset: 0,
+            message: Buf::new(),
+            text: Buf::new(),
+            bonds: [0; 2 * MAX_BONDS],
+            stats: [0.0; stat::LEN],
+            rg: [0.0; MAX_CHAINS],
+            slabs: [Slab {
+                y: 0.0,
+                vx: 0.0,
+                count: 0,
+                density: [0.0; sdpd::MAX_KINDS],
+            }; MAX_SLABS],
+            profile: [0.0; PROFILE_COLUMNS * MAX_SLABS],
+        }
+    }
+
+    /// Report the outcome of a call: 0, or the error code with its message stored.
+    fn report(&mut self, r: Result<(), Fail>) -> i32 {
+        match r {
+            Ok(()) => {
+                self.message.clear();
+                0
+            }
+            Err(e) => {
+                self.message.set(format_args!("{e}"));
+                e.code()
+            }
+        }
+    }
+
+    /// Build `next` in the storage (which forgets the running simulation).
+    fn build(&mut self, next: &Scene) -> Result<(), Fail> {
+        demo::check_scene(next, capacity())?;
+        let sim = next.build(self.store.view())?;
+        for (k, b) in sim.bonds().iter().enumerate() {
+            self.bonds[2 * k] = b.a;
+            self.bonds[2 * k + 1] = b.b;
+        }
+        self.scene = *next;
+        Ok(())
+    }
+
+    /// Build `next`; when that fails after the old simulation was dropped, rebuild
+    /// the old scene (from step 0) so the page always has a simulation.
+    fn build_or_restore(&mut self, next: &Scene) -> Result<(), Fail> {
+        let old = self.scene;
+        let had = self.store.sim().is_some();
+        match self.build(next) {
+            Ok(()) => Ok(()),
+            Err(e) => {
+                if had && self.store.sim().is_none() {
+                    let _ = self.build(&old);
+                }
+                Err(e)
+            }
+        }
+    }
 }
 
-fn message() -> &'static mut Buf<512> {
-    unsafe { &mut *addr_of_mut!(MESSAGE) }
-}
+/// The page's one simulation, its scene and its buffers.
+static APP: Mutex<App> = Mutex::new(App::new());
 
-fn text() -> &'static mut Buf<512> {
-    unsafe { &mut *addr_of_mut!(TEXT) }
+/// Run `f` on the page's [`App`] (the only way to reach it).
+fn app<R>(f: impl FnOnce(&mut App) -> R) -> R {
+    let mut guard = APP.lock().unwrap_or_else(|e| e.into_inner());
+    f(&mut guard)
 }
 
 /// The last error message (empty after a successful call), for native callers.
-pub fn message_str() -> &'static str {
-    message().as_str()
+pub fn message_str() -> String {
+    app(|a| a.message.as_str().into())
 }
 
 /// The text buffer's content, for native callers.
-pub fn text_str() -> &'static str {
-    text().as_str()
+pub fn text_str() -> String {
+    app(|a| a.text.as_str().into())
+}
+
+/// Write `args` to the text buffer; its length.
+fn set_text(args: core::fmt::Arguments<'_>) -> u32 {
+    app(|a| a.text.set(args) as u32)
 }
 
 fn capacity() -> Sizes {
@@ -129,54 +196,6 @@ fn capacity() -> Sizes {
         cells: MAX_CELLS,
         bonds: MAX_BONDS,
         chains: MAX_CHAINS,
-    }
-}
-
-/// Report the outcome of a call: 0, or the error code with its message stored.
-fn report(r: Result<(), Fail>) -> i32 {
-    match r {
-        Ok(()) => {
-            message().clear();
-            0
-        }
-        Err(e) => {
-            message().set(format_args!("{e}"));
-            e.code()
-        }
-    }
-}
-
-/// Drop the running simulation and build `next` in the static storage.
-fn build(next: &Scene) -> Result<(), Fail> {
-    demo::check_scene(next, capacity())?;
-    let slot = sim_slot();
-    *slot = None;
-    // SAFETY: see above; the previous borrow of STORE ended with `*slot = None`.
-    let store = unsafe { &mut *addr_of_mut!(STORE) };
-    let sim = next.build(store.slices())?;
-    let bonds = unsafe { &mut *addr_of_mut!(BONDS) };
-    for (k, b) in sim.bonds().iter().enumerate() {
-        bonds[2 * k] = b.a;
-        bonds[2 * k + 1] = b.b;
-    }
-    *slot = Some(sim);
-    *scene() = *next;
-    Ok(())
-}
-
-/// Build `next`; when that fails after the old simulation was dropped, rebuild the
-/// old scene (from step 0) so the page always has a simulation.
-fn build_or_restore(next: &Scene) -> Result<(), Fail> {
-    let old = *scene();
-    let had = sim_slot().is_some();
-    match build(next) {
-        Ok(()) => Ok(()),
-        Err(e) => {
-            if had && sim_slot().is_none() {
-                let _ = build(&old);
-            }
-            Err(e)
-        }
     }
 }
 
@@ -190,7 +209,7 @@ pub extern "C" fn sdpd_preset_count() -> u32 {
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_preset_name(i: u32) -> u32 {
     let name = demo::BROWSER_PRESETS.get(i as usize).copied().unwrap_or("");
-    text().set(format_args!("{name}")) as u32
+    set_text(format_args!("{name}"))
 }
 
 /// Write the one-line description of browser preset `i` to the text buffer.
@@ -200,39 +219,48 @@ pub extern "C" fn sdpd_preset_about(i: u32) -> u32 {
         .get(i as usize)
         .and_then(|n| sdpd::preset::find(n))
         .map_or("", |s| s.about);
-    text().set(format_args!("{about}")) as u32
+    set_text(format_args!("{about}"))
 }
 
 /// Index of the running browser preset.
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_preset_index() -> u32 {
-    unsafe { *addr_of_mut!(PRESET) }
+    app(|a| a.preset)
 }
 
 /// Build browser preset `preset` exactly as the core defines it, with `seed`
 /// (negative: the preset's own seed). Clears every earlier control change.
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_init(preset: u32, seed: f64) -> i32 {
-    report(demo::browser_scene(preset, seed).and_then(|s| {
-        build_or_restore(&s)?;
-        unsafe { *addr_of_mut!(PRESET) = preset };
-        Ok(())
-    }))
+    app(|a| {
+        let r = demo::browser_scene(preset, seed).and_then(|s| {
+            a.build_or_restore(&s)?;
+            a.preset = preset;
+            Ok(())
+        });
+        a.report(r)
+    })
 }
 
 /// Rebuild the current scene (the preset with the controls changed so far) at step 0.
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_reset() -> i32 {
-    let s = *scene();
-    report(build_or_restore(&s))
+    app(|a| {
+        let s = a.scene;
+        let r = a.build_or_restore(&s);
+        a.report(r)
+    })
 }
 
 /// Advance `n` steps; stops at the first failed step (the last good state is kept).
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_step(n: u32) -> i32 {
-    report(match sim_slot() {
-        Some(sim) => sim.run(n as u64).map_err(Fail::from),
-        None => Err(Fail::NoSim),
+    app(|a| {
+        let r = match a.store.sim() {
+            Some(mut sim) => sim.run(n as u64).map_err(Fail::from),
+            None => Err(Fail::NoSim),
+        };
+        a.report(r)
     })
 }
 
@@ -240,25 +268,31 @@ pub extern "C" fn sdpd_step(n: u32) -> i32 {
 /// parameters go through `Sim::set_params`, chain length and seed rebuild the scene.
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_set(param: u32, value: f64) -> i32 {
-    let sc = *scene();
-    let r = demo::change(&sc, sim_slot().as_ref(), param, value).and_then(|c| match c {
-        Change::Params(cfg) => {
-            let p = sdpd::Params::new(&cfg)?;
-            if let Some(sim) = sim_slot() {
-                sim.set_params(p)?;
+    app(|a| {
+        let sc = a.scene;
+        let change = demo::change(&sc, a.store.sim().as_ref(), param, value);
+        let r = change.and_then(|c| match c {
+            Change::Params(cfg) => {
+                let p = sdpd::Params::new(&cfg)?;
+                if let Some(mut sim) = a.store.sim() {
+                    sim.set_params(p)?;
+                }
+                a.scene.config = cfg;
+                Ok(())
             }
-            scene().config = cfg;
-            Ok(())
-        }
-        Change::Rebuild(next) => build_or_restore(&next),
-    });
-    report(r)
+            Change::Rebuild(next) => a.build_or_restore(&next),
+        });
+        a.report(r)
+    })
 }
 
 /// The current value of control `param` (NaN for an unknown control).
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_get(param: u32) -> f64 {
-    demo::get(scene(), sim_slot().as_ref(), param)
+    app(|a| {
+        let sc = a.scene;
+        demo::get(&sc, a.store.sim().as_ref(), param)
+    })
 }
 
 /// Write the name of choice `i` of a choice control to the text buffer; its length
@@ -266,7 +300,7 @@ pub extern "C" fn sdpd_get(param: u32) -> f64 {
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_choice_name(param: u32, i: u32) -> u32 {
     let name = demo::choice_name(param, i).unwrap_or("");
-    text().set(format_args!("{name}")) as u32
+    set_text(format_args!("{name}"))
 }
 
 /// The page's capacity: 0 particles, 1 cells, 2 bonds, 3 chains.
@@ -282,25 +316,25 @@ pub extern "C" fn sdpd_capacity(what: u32) -> u32 {
 /// Address of the last error message.
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_message_ptr() -> *const u8 {
-    message().bytes().as_ptr()
+    app(|a| a.message.bytes().as_ptr())
 }
 
 /// Length of the last error message in bytes (0 after a successful call).
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_message_len() -> u32 {
-    message().bytes().len() as u32
+    app(|a| a.message.bytes().len() as u32)
 }
 
 /// Address of the text buffer.
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_text_ptr() -> *const u8 {
-    text().bytes().as_ptr()
+    app(|a| a.text.bytes().as_ptr())
 }
 
 /// Length of the text buffer's content.
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_text_len() -> u32 {
-    text().bytes().len() as u32
+    app(|a| a.text.bytes().len() as u32)
 }
 
 /// Bytes per real number in the arrays: 8 (f64) or 4 (f32 builds).
@@ -312,56 +346,62 @@ pub extern "C" fn sdpd_real_bytes() -> u32 {
 /// Number of particles (0 without a simulation).
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_len() -> u32 {
-    sim_slot().as_ref().map_or(0, |s| s.len() as u32)
+    app(|a| a.store.sim().map_or(0, |s| s.len() as u32))
 }
 
 /// Dimension of the running scene.
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_dim() -> u32 {
-    scene().config.dim as u32
+    app(|a| a.scene.config.dim as u32)
 }
 
 /// Address of the positions: `3 * sdpd_len()` reals, x y z per particle in
-/// increasing id order. Changes at every step.
+/// increasing id order.
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_positions_ptr() -> *const Real {
-    sim_slot()
-        .as_ref()
-        .map_or(core::ptr::null(), |s| s.positions().as_ptr() as *const Real)
+    app(|a| {
+        a.store
+            .sim()
+            .map_or(core::ptr::null(), |s| s.positions().as_ptr() as *const Real)
+    })
 }
 
-/// Address of the velocities: `3 * sdpd_len()` reals. Changes at every step.
+/// Address of the velocities: `3 * sdpd_len()` reals.
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_velocities_ptr() -> *const Real {
-    sim_slot().as_ref().map_or(core::ptr::null(), |s| {
-        s.velocities().as_ptr() as *const Real
+    app(|a| {
+        a.store.sim().map_or(core::ptr::null(), |s| {
+            s.velocities().as_ptr() as *const Real
+        })
     })
 }
 
 /// Address of the kinds: `sdpd_len()` bytes (0 solvent, 1 bead).
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_kinds_ptr() -> *const u8 {
-    sim_slot()
-        .as_ref()
-        .map_or(core::ptr::null(), |s| s.kinds().as_ptr())
+    app(|a| {
+        a.store
+            .sim()
+            .map_or(core::ptr::null(), |s| s.kinds().as_ptr())
+    })
 }
 
 /// Number of bonds.
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_bond_count() -> u32 {
-    sim_slot().as_ref().map_or(0, |s| s.bonds().len() as u32)
+    app(|a| a.store.sim().map_or(0, |s| s.bonds().len() as u32))
 }
 
 /// Address of the bonds: `2 * sdpd_bond_count()` u32 particle indices, in pairs.
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_bonds_ptr() -> *const u32 {
-    addr_of_mut!(BONDS) as *const u32
+    app(|a| a.bonds.as_ptr())
 }
 
 /// Number of chains.
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_chain_count() -> u32 {
-    sim_slot().as_ref().map_or(0, |s| s.chains().len() as u32)
+    app(|a| a.store.sim().map_or(0, |s| s.chains().len() as u32))
 }
 
 /// Compute the observables (layout: [`stat`]) and the radius of gyration of every
@@ -369,109 +409,113 @@ pub extern "C" fn sdpd_chain_count() -> u32 {
 /// simulation.
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_observe() -> *const f64 {
-    let Some(sim) = sim_slot().as_ref() else {
-        return core::ptr::null();
-    };
-    let st = unsafe { &mut *addr_of_mut!(STATS) };
-    let rg = unsafe { &mut *addr_of_mut!(RG) };
-    let cfg = sim.params().config();
-    let kin = observe::kinetic(sim);
-    let (name, limit) = demo::binding(sim);
-    st[stat::STEP] = sim.step_count() as f64;
-    st[stat::TIME] = sim.time() as f64;
-    st[stat::PARTICLES] = sim.len() as f64;
-    for a in 0..3 {
-        st[stat::TEMPERATURE + a] = kin.temperature[a] as f64;
-        st[stat::BOX + a] = cfg.box_len[a] as f64;
-    }
-    st[stat::TEMPERATURE_MEAN] = kin.mean_temperature(cfg.dim) as f64;
-    let mut rg2 = 0.0;
-    for c in 0..sim.chains().len() {
-        let s = observe::chain_shape(sim, c);
-        rg[c] = sdpd::math::sqrt(s.rg2) as f64;
-        rg2 += s.rg2 as f64;
-    }
-    let nc = sim.chains().len();
-    st[stat::RG_RMS] = if nc > 0 {
-        sdpd::math::sqrt((rg2 / nc as f64) as Real) as f64
-    } else {
-        0.0
-    };
-    st[stat::DT] = cfg.dt as f64;
-    st[stat::DT_LIMIT] = limit as f64;
-    st[stat::DT_LIMIT_KIND] = sdpd::Limits::NAMES
-        .iter()
-        .position(|&n| n == name)
-        .unwrap_or(0) as f64;
-    st[stat::MAX_STRETCH] = observe::max_stretch(sim) as f64;
-    st[stat::DENSITY_MEAN] = observe::density(sim).mean as f64;
-    st[stat::CHAINS] = nc as f64;
-    st[stat::BONDS] = sim.bonds().len() as f64;
-    st[stat::DIM] = cfg.dim as f64;
-    st[stat::KINETIC_ENERGY] = kin.energy as f64;
-    st.as_ptr()
+    app(|a| {
+        let Some(sim) = a.store.sim() else {
+            return core::ptr::null();
+        };
+        let (st, rg) = (&mut a.stats, &mut a.rg);
+        let cfg = sim.params().config();
+        let kin = observe::kinetic(&sim);
+        let (name, limit) = demo::binding(&sim);
+        st[stat::STEP] = sim.step_count() as f64;
+        st[stat::TIME] = sim.time() as f64;
+        st[stat::PARTICLES] = sim.len() as f64;
+        for ax in 0..3 {
+            st[stat::TEMPERATURE + ax] = kin.temperature[ax] as f64;
+            st[stat::BOX + ax] = cfg.box_len[ax] as f64;
+        }
+        st[stat::TEMPERATURE_MEAN] = kin.mean_temperature(cfg.dim) as f64;
+        let mut rg2 = 0.0;
+        for c in 0..sim.chains().len() {
+            let s = observe::chain_shape(&sim, c);
+            rg[c] = sdpd::math::sqrt(s.rg2) as f64;
+            rg2 += s.rg2 as f64;
+        }
+        let nc = sim.chains().len();
+        st[stat::RG_RMS] = if nc > 0 {
+            sdpd::math::sqrt((rg2 / nc as f64) as Real) as f64
+        } else {
+            0.0
+        };
+        st[stat::DT] = cfg.dt as f64;
+        st[stat::DT_LIMIT] = limit as f64;
+        st[stat::DT_LIMIT_KIND] = sdpd::Limits::NAMES
+            .iter()
+            .position(|&n| n == name)
+            .unwrap_or(0) as f64;
+        st[stat::MAX_STRETCH] = observe::max_stretch(&sim) as f64;
+        st[stat::DENSITY_MEAN] = observe::density(&sim).mean as f64;
+        st[stat::CHAINS] = nc as f64;
+        st[stat::BONDS] = sim.bonds().len() as f64;
+        st[stat::DIM] = cfg.dim as f64;
+        st[stat::KINETIC_ENERGY] = kin.energy as f64;
+        st.as_ptr()
+    })
 }
 
 /// Address of the radii of gyration, `sdpd_chain_count()` f64, after [`sdpd_observe`].
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_rg_ptr() -> *const f64 {
-    addr_of_mut!(RG) as *const f64
+    app(|a| a.rg.as_ptr())
 }
 
 /// Fill the profile along y over `slabs` equal slabs (1 to [`MAX_SLABS`]):
 /// [`PROFILE_COLUMNS`] f64 per slab at `sdpd_profile_ptr()`. Returns 0 or an error code.
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_profile(slabs: u32) -> i32 {
-    let r = (|| {
-        let sim = sim_slot().as_ref().ok_or(Fail::NoSim)?;
-        let n = slabs as usize;
-        if n == 0 || n > MAX_SLABS {
-            return Err(Fail::Range {
-                field: "slabs",
-                value: slabs as f64,
-                allowed: "1 to 128",
-            });
-        }
-        let all = unsafe { &mut *addr_of_mut!(SLABS) };
-        let sl = &mut all[..n];
-        let out = unsafe { &mut *addr_of_mut!(PROFILE) };
-        observe::profile(sim, sl);
-        for (k, s) in sl.iter().enumerate() {
-            let row = &mut out[PROFILE_COLUMNS * k..PROFILE_COLUMNS * (k + 1)];
-            row[0] = s.y as f64;
-            row[1] = s.vx as f64;
-            row[2] = observe::rpf_newtonian_vx(sim.params(), s.y) as f64;
-            row[3] = s.count as f64;
-            row[4] = s.density[0] as f64;
-            row[5] = s.density[1] as f64;
-        }
-        Ok(())
-    })();
-    report(r)
+    app(|a| {
+        let r = (|| {
+            let sim = a.store.sim().ok_or(Fail::NoSim)?;
+            let n = slabs as usize;
+            if n == 0 || n > MAX_SLABS {
+                return Err(Fail::Range {
+                    field: "slabs",
+                    value: slabs as f64,
+                    allowed: "1 to 128",
+                });
+            }
+            let sl = &mut a.slabs[..n];
+            let out = &mut a.profile;
+            observe::profile(&sim, sl);
+            for (k, s) in sl.iter().enumerate() {
+                let row = &mut out[PROFILE_COLUMNS * k..PROFILE_COLUMNS * (k + 1)];
+                row[0] = s.y as f64;
+                row[1] = s.vx as f64;
+                row[2] = sdpd::analytic::rpf_newtonian_vx(sim.params(), s.y) as f64;
+                row[3] = s.count as f64;
+                row[4] = s.density[0] as f64;
+                row[5] = s.density[1] as f64;
+            }
+            Ok(())
+        })();
+        a.report(r)
+    })
 }
 
 /// Address of the profile filled by [`sdpd_profile`].
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_profile_ptr() -> *const f64 {
-    addr_of_mut!(PROFILE) as *const f64
+    app(|a| a.profile.as_ptr())
 }
 
 /// The state hash of the running simulation (0 without one).
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_hash() -> u64 {
-    sim_slot().as_ref().map_or(0, |s| s.state_hash())
+    app(|a| a.store.sim().map_or(0, |s| s.state_hash()))
 }
 
 /// Write the state hash as `0x` and 16 hex digits to the text buffer; its length.
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_hash_hex() -> u32 {
     let h = sdpd_hash();
-    text().set(format_args!("0x{h:016x}")) as u32
+    set_text(format_args!("0x{h:016x}"))
 }
 
 /// Write the name of the binding time-step limit to the text buffer; its length.
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_binding_name() -> u32 {
-    let name = sim_slot().as_ref().map_or("", |s| demo::binding(s).0);
-    text().set(format_args!("{name}")) as u32
+    app(|a| {
+        let name = a.store.sim().map_or("", |s| demo::binding(&s).0);
+        a.text.set(format_args!("{name}")) as u32
+    })
 }

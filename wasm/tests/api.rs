@@ -2,57 +2,15 @@
 //! core run directly, bad values are refused with a message and leave the
 //! simulation alone, and controls survive a reset but not a new preset.
 
-use sdpd::fene::Bond;
-use sdpd::storage::Chain;
-use sdpd::{Real, Sizes, Slices, Vec3};
+use sdpd::{HeapStore, Sizes};
 use sdpd_wasm::demo::{self, Buf, Fail, P_BEADS, P_ETA, P_KT, P_SEED};
 use sdpd_wasm::*;
 
 /// The core alone, in heap storage: the hash of `name` after `steps` steps.
 fn direct_hash(name: &str, steps: u64) -> u64 {
     let scene = sdpd::preset::find(name).unwrap();
-    let sz = scene.sizes().unwrap();
-    let n = sz.particles;
-    let (mut id, mut kind) = (vec![0u32; n], vec![0u8; n]);
-    let mut v: Vec<Vec<Vec3>> = (0..6).map(|_| vec![Vec3::zeros(); n]).collect();
-    let mut r: Vec<Vec<Real>> = (0..3).map(|_| vec![0.0; n]).collect();
-    let mut near: Vec<Vec<f32>> = (0..3).map(|_| vec![0.0f32; n]).collect();
-    let mut order = vec![0u32; n];
-    let mut slot = vec![0u32; n];
-    let mut cell_start = vec![0u32; sz.cells];
-    let mut bonds = vec![Bond::default(); sz.bonds];
-    let mut chains = vec![Chain::default(); sz.chains];
-    let [pos, pos_next, vel, vel_next, force, force_next] = &mut v[..] else {
-        unreachable!()
-    };
-    let [dens, inv_d, pterm] = &mut r[..] else {
-        unreachable!()
-    };
-    let [near_x, near_y, near_z] = &mut near[..] else {
-        unreachable!()
-    };
-    let slices = Slices {
-        id: &mut id,
-        kind: &mut kind,
-        pos,
-        pos_next,
-        vel,
-        vel_next,
-        force,
-        force_next,
-        dens,
-        inv_d,
-        pterm,
-        near_x,
-        near_y,
-        near_z,
-        order: &mut order,
-        slot: &mut slot,
-        cell_start: &mut cell_start,
-        bonds: &mut bonds,
-        chains: &mut chains,
-    };
-    let mut sim = scene.build(slices).unwrap();
+    let mut store = HeapStore::new(scene.sizes().unwrap());
+    let mut sim = scene.build(store.view()).unwrap();
     sim.run(steps).unwrap();
     sim.state_hash()
 }

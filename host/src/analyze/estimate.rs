@@ -5,6 +5,10 @@
 
 use serde::Serialize;
 
+/// The exact answers the estimates are checked against live in the core, with
+/// their formulas; the analyses reach them through this module too.
+pub use sdpd::analytic::{finite_box, rpf_kappa, rpf_tau_xy};
+
 /// A value with its standard error.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Est {
@@ -202,12 +206,6 @@ pub fn diffusion(t: &[f64], g: &[f64], dim: usize) -> Option<Line> {
     linear_fit(&x, &y)
 }
 
-/// The hydrodynamic finite-box correction of a 3D periodic box of side `l`
-/// (PHYSICS.md section 9): `D_inf = D_L + 2.837297 kT / (6 pi eta l)`.
-pub fn finite_box(d_l: f64, kt: f64, eta: f64, l: f64) -> f64 {
-    d_l + 2.837297 * kt / (6.0 * std::f64::consts::PI * eta * l)
-}
-
 /// Normalised autocorrelation of the fluctuation: `C(j) = <dx(i + j) dx(i)> / <dx^2>`
 /// with `dx = x - <x>`, for `j = 0..=max_lag`, every time origin; several series
 /// (e.g. one per chain, each with its own mean) are pooled.
@@ -302,11 +300,6 @@ pub struct RpfFit {
 /// `V(y)` of [`RpfFit`] with centre `yc` and quarter width `q = L/4`.
 pub fn rpf_shape(y: f64, yc: f64, q: f64, p: f64, vc: f64) -> f64 {
     vc * (1.0 - ((y - yc).abs() / q).powf(1.0 + 1.0 / p))
-}
-
-/// `kappa = rho g / (Vc (1 + p) / (p q^(1 + 1/p)))^p` with `q = L/4`.
-pub fn rpf_kappa(p: f64, vc: f64, rho_g: f64, q: f64) -> f64 {
-    rho_g / (vc * (1.0 + p) / (p * q.powf(1.0 + 1.0 / p))).powf(p)
 }
 
 fn rpf_rss(y: &[f64], v: &[f64], yc: f64, q: f64, p: f64) -> (f64, f64) {
@@ -421,17 +414,6 @@ pub fn rpf_fit(y: &[f64], v: &[f64], l: f64, rho_g: f64) -> Option<RpfFit> {
         kappa: Est::new(k, if kvar >= 0.0 { kvar.sqrt() } else { f64::NAN }),
         rms: (rss / n as f64).sqrt(),
     })
-}
-
-/// The shear stress a reverse-Poiseuille flow must carry by momentum balance
-/// (PHYSICS.md section 8): `rho g (L/4 - y)` on `[0, L/2)`, `rho g (y - 3L/4)` on
-/// `[L/2, L)`.
-pub fn rpf_tau_xy(rho_g: f64, l: f64, y: f64) -> f64 {
-    if y < l / 2.0 {
-        rho_g * (l / 4.0 - y)
-    } else {
-        rho_g * (y - 3.0 * l / 4.0)
-    }
 }
 
 /// Shear rate `dv/dy` of a periodic profile with equal slabs of width `w`:

@@ -8,11 +8,11 @@
 pub mod lammps;
 pub mod profiles;
 
-use crate::HeapStore;
 use crate::error::{Failure, Result};
 use crate::scenefile::parse_set;
 use crate::setup;
 use clap::Args;
+use sdpd::HeapStore;
 use std::path::PathBuf;
 
 /// Options of `sdpd export`.

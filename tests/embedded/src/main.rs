@@ -13,7 +13,6 @@ use core::panic::PanicInfo;
 
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
-use sdpd::Owned;
 
 include!("../../golden_hashes.rs");
 
@@ -26,7 +25,7 @@ const BONDS: usize = 18;
 /// Chains.
 const CHAINS: usize = 3;
 
-type Store = Owned<PARTICLES, CELLS, BONDS, CHAINS>;
+type Store = sdpd::Store<PARTICLES, CELLS, BONDS, CHAINS>;
 
 #[entry]
 fn main() -> ! {
@@ -65,7 +64,7 @@ fn run(store: &mut Store) -> Result<(), GoldenError> {
         PARTICLES,
         core::mem::size_of::<Store>()
     );
-    let hash = golden_run(store.slices())?;
+    let hash = golden_run(store.view())?;
     hprintln!(
         "golden target=thumbv7em-none-eabihf backend={} steps={} hash=0x{:016x}",
         backend,

@@ -9,13 +9,11 @@
 use std::process::ExitCode;
 use std::sync::Mutex;
 
-use sdpd::Owned;
-
 include!("../../golden_hashes.rs");
 
 /// Capacities of the golden scene: 9 x 10 x 11 particles, 3 x 3 x 4 cells,
 /// 3 chains of 7 beads.
-type Store = Owned<990, 36, 18, 3>;
+type Store = sdpd::Store<990, 36, 18, 3>;
 
 /// Static storage, as on the microcontroller (nothing large on the stack).
 static STORE: Mutex<Store> = Mutex::new(Store::new());
@@ -28,7 +26,7 @@ fn main() -> ExitCode {
     } else {
         std::env::consts::ARCH
     };
-    match golden_run(store.slices()) {
+    match golden_run(store.view()) {
         Ok(hash) => {
             println!(
                 "golden target={target} backend={backend} steps={GOLDEN_STEPS} hash=0x{hash:016x}"

@@ -4,7 +4,7 @@
 //! serial and two-thread steps alternating, step against step.
 //!
 //! ```text
-//! cargo run --release -p sdpd-examples --example thread_phases [-- --kt 0]
+//! cargo run --release -p sdpd-cli --example thread_phases [-- --kt 0]
 //! ```
 
 use sdpd::Config;

@@ -2,7 +2,7 @@
 //! one row per physics option, so the cost of each switched-on term shows.
 //!
 //! ```text
-//! cargo run --release -p sdpd-examples --example bench -- [--steps N] [--n SITES] [--case KEY]...
+//! cargo run --release -p sdpd-cli --example bench -- [--steps N] [--n SITES] [--case KEY]...
 //! ```
 //!
 //! `--case` (repeatable) runs only the named rows: `er`, `kt0`, `chains`, `rpf`,
