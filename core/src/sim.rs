@@ -277,6 +277,7 @@ impl<'a> Builder<'a> {
         let run = run.insert(Run {
             params: self.params,
             grid: self.grid,
+            since: None,
         });
         let mut sim = Sim { run, st, sc };
         match forces {
@@ -414,7 +415,8 @@ impl<'a> Sim<'a> {
     /// Replace the parameters of a running simulation (temperature, viscosity, body
     /// force, time step, noise, ...). The dimension, box and cell grid must stay the
     /// same and every kind in use must keep a mass; forces are recomputed at the
-    /// current step with the new parameters.
+    /// current step with the new parameters. A new time step applies from the
+    /// current step on: [`Sim::time`] goes on from the time reached.
     pub fn set_params(&mut self, params: Params) -> Result<(), BuildError> {
         let (old, new) = (self.run.params.config(), params.config());
         if new.dim != old.dim || new.box_len != old.box_len || params.grid() != self.run.grid {
@@ -430,6 +432,9 @@ impl<'a> Sim<'a> {
             }
         }
         let keep = *self.run;
+        if new.dt != old.dt {
+            self.run.since = Some((self.step_count(), self.time()));
+        }
         self.run.params = params;
         if let Err(e) = self.initial_forces() {
             *self.run = keep;
@@ -449,9 +454,33 @@ impl<'a> Sim<'a> {
         self.st.counts.step
     }
 
-    /// Simulation time `step * dt`.
+    /// Simulation time: `step * dt` while `dt` is the one the simulation was built
+    /// (or resumed) with; after [`Sim::set_params`] changed `dt` at step `s0` and time
+    /// `t0`, `t0 + (step - s0) * dt`.
+    ///
+    /// ```
+    /// # #[cfg(feature = "alloc")] {
+    /// use sdpd::{Config, HeapStore, Params, scene::Lattice};
+    /// let mut cfg = Config::reduced(9);
+    /// cfg.dt = 0.01;
+    /// let lattice = Lattice::solvent([9, 9, 9], 1.0, 0.05);
+    /// let params = Params::new(&cfg).unwrap();
+    /// let mut store = HeapStore::new(lattice.sizes(params.cells()));
+    /// let mut sim = lattice.build(params, store.view(), cfg.kt).unwrap();
+    /// sim.run(4).unwrap();
+    /// assert_eq!(sim.time(), 4.0 * 0.01);
+    /// cfg.dt = 0.005;
+    /// sim.set_params(Params::new(&cfg).unwrap()).unwrap();
+    /// sim.run(2).unwrap();
+    /// assert_eq!(sim.time(), 4.0 * 0.01 + 2.0 * 0.005);
+    /// # }
+    /// ```
     pub fn time(&self) -> Real {
-        self.step_count() as Real * self.run.params.config().dt
+        let dt = self.run.params.config().dt;
+        match self.run.since {
+            None => self.step_count() as Real * dt,
+            Some((s0, t0)) => t0 + (self.step_count() - s0) as Real * dt,
+        }
     }
 
     /// Number of particles.

@@ -182,6 +182,9 @@ pub struct Scratch<S: Storage> {
 pub(crate) struct Run {
     pub params: Params,
     pub grid: CellGrid,
+    /// The step and time of the last change of `dt`, if `dt` changed since the
+    /// simulation was built (time is then `t0 + (step - s0) dt`, else `step dt`).
+    pub since: Option<(u64, Real)>,
 }
 
 /// Storage for one simulation over the backing `S`: the [`State`], the
