@@ -11,7 +11,9 @@ use crate::exec::Serial;
 use crate::fene::Bond;
 use crate::pairs::{self, Input};
 use crate::params::{Limits, Params};
-use crate::storage::{Chain, Counts, Eval, Run, ScratchView, Sizes, StateView, View, split};
+use crate::storage::{
+    Chain, Counts, Eval, Run, ScratchView, Sizes, StateView, Storage, StoreInner, View, split,
+};
 use crate::{Real, Vec3, math};
 
 /// One particle to add.
@@ -56,7 +58,7 @@ impl<'a> Builder<'a> {
     /// forgets the simulation built in it before. Fails when it has fewer cell slots
     /// than [`Params::cells`].
     pub fn new(params: Params, s: View<'a>) -> Result<Self, BuildError> {
-        *s.run = None;
+        s.run.clear();
         let grid = params.grid();
         if s.sc.cell_start.len() < grid.cells() {
             return Err(BuildError::Storage {
@@ -274,11 +276,14 @@ impl<'a> Builder<'a> {
             nb: self.nb,
             nc: self.nc,
         };
-        let run = run.insert(Run {
+        run.clear();
+        // Cleared, so there is room for one.
+        let _ = run.push(Run {
             params: self.params,
             grid: self.grid,
             since: None,
         });
+        let run = &mut run[0];
         let mut sim = Sim { run, st, sc };
         match forces {
             Some(f) => {
@@ -319,6 +324,16 @@ impl<'a> Builder<'a> {
                 j = k;
             }
         }
+    }
+}
+
+impl<S: Storage> StoreInner<S> {
+    /// The simulation last built in this store, where it was left: `None` if none
+    /// was built, or building failed, since the store was last borrowed by a
+    /// [`crate::Builder`].
+    pub fn sim(&mut self) -> Option<Sim<'_>> {
+        let View { run, st, sc } = self.view();
+        run.first_mut().map(|run| Sim { run, st, sc })
     }
 }
 

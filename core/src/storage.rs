@@ -191,7 +191,10 @@ pub(crate) struct Run {
 /// [`Scratch`], and the parameters and clock of the simulation built in it.
 #[derive(Debug)]
 pub struct StoreInner<S: Storage> {
-    run: Option<Run>,
+    /// The simulation built in the store, if any: a vector of at most one rather
+    /// than an `Option`, so that a new store is zero bytes and uninitialised ones
+    /// only (an owned store in a `static` then lands in `.bss`, not in the image).
+    run: heapless::Vec<Run, 1>,
     state: State<S>,
     scratch: Scratch<S>,
 }
@@ -225,7 +228,7 @@ impl<const N: usize, const C: usize, const B: usize, const K: usize> Store<N, C,
     /// ```
     pub const fn new() -> Self {
         StoreInner {
-            run: None,
+            run: heapless::Vec::new(),
             state: State {
                 counts: Counts {
                     step: 0,
@@ -275,7 +278,7 @@ impl HeapStore {
         }
         let n = s.particles;
         StoreInner {
-            run: None,
+            run: heapless::Vec::new(),
             state: State {
                 counts: Counts::default(),
                 id: each(n, 0),
@@ -352,14 +355,6 @@ impl<S: Storage> StoreInner<S> {
             },
         }
     }
-
-    /// The simulation last built in this store, where it was left: `None` if none
-    /// was built, or building failed, since the store was last borrowed by a
-    /// [`crate::Builder`].
-    pub fn sim(&mut self) -> Option<crate::Sim<'_>> {
-        let View { run, st, sc } = self.view();
-        run.as_mut().map(|run| crate::Sim { run, st, sc })
-    }
 }
 
 impl<S: Storage> State<S> {
@@ -408,7 +403,7 @@ impl<S: Storage> State<S> {
 /// builds a simulation in.
 #[derive(Debug)]
 pub struct View<'a> {
-    pub(crate) run: &'a mut Option<Run>,
+    pub(crate) run: &'a mut heapless::Vec<Run, 1>,
     pub(crate) st: StateView<'a>,
     pub(crate) sc: ScratchView<'a>,
 }

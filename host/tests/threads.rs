@@ -274,8 +274,9 @@ fn a_crowded_last_cell_in_storage_with_spare_cell_slots() {
     }
     let run = |runner: &mut dyn FnMut(&mut Sim<'_>) -> Result<(), sdpd::StepError>| {
         let params = Params::new(&Config::reduced(9)).expect("parameters");
-        // A first simulation on a finer grid leaves its cell starts in the cell
-        // slots past the 27 cells of the second one.
+        // A first simulation on a finer grid leaves the cell starts of its binning
+        // (building bins the particles) in the cell slots past the 27 cells of the
+        // second one.
         let finer = Params::new(&Config::reduced(11)).expect("parameters");
         assert!(finer.cells() > params.cells());
         let sizes = sdpd::Sizes {
@@ -285,7 +286,7 @@ fn a_crowded_last_cell_in_storage_with_spare_cell_slots() {
             chains: 0,
         };
         let mut store = HeapStore::new(sizes);
-        build(finer, &mut store).run(1).expect("finer grid");
+        let _ = build(finer, &mut store);
         let mut sim = build(params, &mut store);
         let r = runner(&mut sim);
         (format!("{r:?}"), fingerprint(&sim))

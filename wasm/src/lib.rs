@@ -44,7 +44,8 @@ pub const PROFILE_COLUMNS: usize = 6;
 pub mod stat {
     /// Step counter.
     pub const STEP: usize = 0;
-    /// Time `step * dt`.
+    /// Simulation time (`Sim::time`: `step * dt` until the dt control changes `dt`,
+    /// then counted on from the time reached).
     pub const TIME: usize = 1;
     /// Particles.
     pub const PARTICLES: usize = 2;
@@ -82,8 +83,11 @@ pub mod stat {
 struct App {
     /// Storage, holding the running simulation ([`Store::sim`]).
     store: Store<MAX_PARTICLES, MAX_CELLS, MAX_BONDS, MAX_CHAINS>,
-    /// The scene of the running simulation, with the controls changed so far.
-    scene: Scene,
+    /// The scene of the running simulation, with the controls changed so far
+    /// (none before the first: the first preset). A vector of at most one rather
+    /// than an `Option`, so that the initial `App` is zero bytes and uninitialised
+    /// ones only, which the module does not have to carry.
+    scene: heapless::Vec<Scene, 1>,
     /// Index of the running browser preset.
     preset: u32,
     /// The last error message.
@@ -106,7 +110,7 @@ impl App {
     const fn new() -> Self {
         App {
             store: Store::new(),
-            scene: sdpd::preset::PRESETS[0],
+            scene: heapless::Vec::new(),
             preset: 0,
             message: Buf::new(),
             text: Buf::new(),
@@ -121,6 +125,21 @@ impl App {
             }; MAX_SLABS],
             profile: [0.0; PROFILE_COLUMNS * MAX_SLABS],
         }
+    }
+
+    /// The scene of the running simulation, with the controls changed so far.
+    fn scene(&self) -> Scene {
+        self.scene
+            .first()
+            .copied()
+            .unwrap_or(sdpd::preset::PRESETS[0])
+    }
+
+    /// Keep `scene` as the scene of the running simulation.
+    fn set_scene(&mut self, scene: Scene) {
+        self.scene.clear();
+        // Cleared, so there is room for one.
+        let _ = self.scene.push(scene);
     }
 
     /// Report the outcome of a call: 0, or the error code with its message stored.
@@ -145,14 +164,14 @@ impl App {
             self.bonds[2 * k] = b.a;
             self.bonds[2 * k + 1] = b.b;
         }
-        self.scene = *next;
+        self.set_scene(*next);
         Ok(())
     }
 
     /// Build `next`; when that fails after the old simulation was dropped, rebuild
     /// the old scene (from step 0) so the page always has a simulation.
     fn build_or_restore(&mut self, next: &Scene) -> Result<(), Fail> {
-        let old = self.scene;
+        let old = self.scene();
         let had = self.store.sim().is_some();
         match self.build(next) {
             Ok(()) => Ok(()),
@@ -246,7 +265,7 @@ pub extern "C" fn sdpd_init(preset: u32, seed: f64) -> i32 {
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_reset() -> i32 {
     app(|a| {
-        let s = a.scene;
+        let s = a.scene();
         let r = a.build_or_restore(&s);
         a.report(r)
     })
@@ -269,7 +288,7 @@ pub extern "C" fn sdpd_step(n: u32) -> i32 {
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_set(param: u32, value: f64) -> i32 {
     app(|a| {
-        let sc = a.scene;
+        let sc = a.scene();
         let change = demo::change(&sc, a.store.sim().as_ref(), param, value);
         let r = change.and_then(|c| match c {
             Change::Params(cfg) => {
@@ -277,7 +296,7 @@ pub extern "C" fn sdpd_set(param: u32, value: f64) -> i32 {
                 if let Some(mut sim) = a.store.sim() {
                     sim.set_params(p)?;
                 }
-                a.scene.config = cfg;
+                a.set_scene(Scene { config: cfg, ..sc });
                 Ok(())
             }
             Change::Rebuild(next) => a.build_or_restore(&next),
@@ -290,7 +309,7 @@ pub extern "C" fn sdpd_set(param: u32, value: f64) -> i32 {
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_get(param: u32) -> f64 {
     app(|a| {
-        let sc = a.scene;
+        let sc = a.scene();
         demo::get(&sc, a.store.sim().as_ref(), param)
     })
 }
@@ -352,7 +371,7 @@ pub extern "C" fn sdpd_len() -> u32 {
 /// Dimension of the running scene.
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_dim() -> u32 {
-    app(|a| a.scene.config.dim as u32)
+    app(|a| a.scene().config.dim as u32)
 }
 
 /// Address of the positions: `3 * sdpd_len()` reals, x y z per particle in
