@@ -30,7 +30,12 @@
 //!
 //! Modules are named after the physics: [`kernel`], [`eos`], [`pairs`] (the pair
 //! forces), [`noise`], [`fene`], [`cells`], [`integrate`], [`scene`], [`observe`],
-//! and [`analytic`], the exact answers the tests and analyses use.
+//! and [`analytic`], the exact answers the tests and analyses use; [`storage`] holds
+//! a simulation's arrays. The modules form layers without a loop: [`math`] and
+//! [`error`]; [`kernel`], [`eos`], [`fene`], [`noise`], [`exec`], [`hash`],
+//! [`stats`]; [`cells`] and [`params`]; [`analytic`] and the pair passes
+//! ([`pairs`]); [`storage`]; [`sim`] and [`integrate`]; then [`scene`], [`preset`]
+//! and [`observe`] (`tests/ci/import-loops.sh` checks that no loop comes back).
 //! All maths goes through [`math`], the only caller of `libm`/`micromath`.
 
 #![no_std]
