@@ -69,12 +69,12 @@ pub fn kinetic(sim: &Sim<'_>) -> Kinetic {
 /// With the thermostat working near chains, the beads' `T` equals the solvent's.
 ///
 /// ```
-/// # use sdpd::{Builder, Config, Params, Particle, Vec3, storage::Owned, observe};
+/// # use sdpd::{Builder, Config, Params, Particle, Store, Vec3, observe};
 /// let mut cfg = Config::reduced(9); // a 9^3 box: 27 cells
 /// cfg.masses[1] = 2.0;
 /// let p = Params::new(&cfg).unwrap();
-/// let mut store: Box<Owned<2, 27, 0, 0>> = Box::new(Owned::new());
-/// let mut b = Builder::new(p, store.slices()).unwrap();
+/// let mut store: Box<Store<2, 27, 0, 0>> = Box::new(Store::new());
+/// let mut b = Builder::new(p, store.view()).unwrap();
 /// let at = |id, kind, x, v| Particle { id, kind, pos: Vec3::new(x, 4.0, 4.0), vel: v };
 /// // Momentum 1*(3) + 2*(-1.5) = 0: u = 0.
 /// b.add_particle(at(0, 0, 1.0, Vec3::new(3.0, 0.0, 0.0))).unwrap();
@@ -264,37 +264,6 @@ pub fn profile(sim: &Sim<'_>, slabs: &mut [Slab]) {
         for d in &mut s.density {
             *d /= vol;
         }
-    }
-}
-
-/// The Newtonian reverse-Poiseuille profile at `y` for viscosity `eta` and mass
-/// density `rho`: `v_x = (rho g / 2 eta) y (L/2 - y)` on `[0, L/2]`, mirrored with the
-/// opposite sign on `[L/2, L]`; `v_max = rho g L^2 / (32 eta)`.
-///
-/// ```
-/// let v = sdpd::observe::rpf_vx(1.0, 2.0, 1.0, 8.0, 2.0);
-/// assert_eq!(v, 4.0); // rho g / (2 eta) * y (L/2 - y) = 1 * 2 * 2
-/// assert_eq!(sdpd::observe::rpf_vx(1.0, 2.0, 1.0, 8.0, 6.0), -v);
-/// ```
-pub fn rpf_vx(rho: Real, g: Real, eta: Real, l: Real, y: Real) -> Real {
-    let a = rho * g / (2.0 * eta);
-    let h = 0.5 * l;
-    if y <= h {
-        a * y * (h - y)
-    } else {
-        -a * (y - h) * (l - y)
-    }
-}
-
-/// [`rpf_vx`] for the parameters of a scene (`rho = rho0`, `L = Ly`); zero without
-/// a reverse-Poiseuille body force or with zero viscosity.
-pub fn rpf_newtonian_vx(params: &crate::Params, y: Real) -> Real {
-    let c = params.config();
-    match c.body {
-        crate::BodyForce::ReversePoiseuille { g } if c.eta > 0.0 => {
-            rpf_vx(c.eos.rho0, g, c.eta, c.box_len[1], y)
-        }
-        _ => 0.0,
     }
 }
 

@@ -59,6 +59,16 @@ const fn lattice(n: [u32; 3], dx: Real, chains: u32, beads: u32, placement: Plac
     }
 }
 
+impl Config {
+    /// The reduced-unit single-chain set of the model reference (dx = m = kT = rho0
+    /// = 1, `eta = 5`, `c = 10`, Lucy `h = 2.7`, `R0 = 1.4`, `k = 50 kT/R0^2`,
+    /// `dt = 0.015`, below the sound limit with thermal speeds) in a 3D box of `n`
+    /// lattice sites per side.
+    pub fn reduced(n: u32) -> Self {
+        reduced(3, [n, n, n], BodyForce::None, 2.7)
+    }
+}
+
 /// Reduced-unit parameters (model reference, section 7) for a lattice `n` in `dim`
 /// dimensions.
 pub(crate) const fn reduced(dim: u8, n: [u32; 3], body: BodyForce, support: Real) -> Config {
@@ -292,9 +302,9 @@ impl Scene {
         Ok(self.lattice.sizes(p.cells()))
     }
 
-    /// Build the scene in `slices` (at least [`Scene::sizes`]): lattice, chains,
+    /// Build the scene in `store` (at least [`Scene::sizes`]): lattice, chains,
     /// Maxwell velocities at `config.kt`, initial forces.
-    pub fn build<'a>(&self, slices: crate::Slices<'a>) -> Result<crate::Sim<'a>, SetupError> {
-        self.lattice.build(self.params()?, slices, self.config.kt)
+    pub fn build<'a>(&self, store: crate::View<'a>) -> Result<crate::Sim<'a>, SetupError> {
+        self.lattice.build(self.params()?, store, self.config.kt)
     }
 }
