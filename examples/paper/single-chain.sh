@@ -17,8 +17,8 @@ case $size in
 quick)
     beads=4,8,16; seeds=2; steps=10000; box=[12,12,12]; every=10; modes=3 ;;
 paper)
-    # 10^5 steps are shorter than tau_Z for N >= 40 (PHYSICS.md section 7): size
-    # runs by tau for long chains (--steps).
+    # 10^5 steps are shorter than tau_Z for N >= 40 (docs/model.md section 7):
+    # size runs by tau for long chains (--steps), as single-chain-campaign.sh does.
     beads=5,10,20,40,60,80; seeds=10; steps=100000; box=[44,44,44]; every=50; modes=4 ;;
 *)
     echo "usage: $0 quick|paper [OUT]" >&2; exit 2 ;;
