@@ -122,25 +122,39 @@ fn with_suffix(path: &Path, suffix: &str) -> PathBuf {
 }
 
 /// Write `bytes` to `path` atomically: `<path>.tmp`, synced, then renamed; an
-/// existing `<path>` becomes `<path>.prev`.
+/// existing `<path>` becomes `<path>.prev`. The run holds the stem of `path`
+/// ([`crate::lock`]), so the temporary name is its own; it is removed when any
+/// step fails, and the previous checkpoint stays at `<path>`.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     use std::io::Write;
     let tmp = with_suffix(path, ".tmp");
-    {
+    let written = (|| {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
-        f.sync_all()?;
+        f.sync_all()
+    })();
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e);
     }
-    if path.exists() {
-        std::fs::rename(path, with_suffix(path, ".prev"))?;
+    let prev = with_suffix(path, ".prev");
+    let moved = path.exists();
+    if moved && let Err(e) = std::fs::rename(path, &prev) {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e);
     }
-    std::fs::rename(&tmp, path)
+    std::fs::rename(&tmp, path).inspect_err(|_| {
+        let _ = std::fs::remove_file(&tmp);
+        if moved {
+            let _ = std::fs::rename(&prev, path);
+        }
+    })
 }
 
 /// Save the state of `sim` to `path`.
 pub fn save(path: &Path, scene_toml: &str, scene_hash: u64, sim: &Sim<'_>) -> Result<()> {
     write_atomic(path, &encode(scene_toml, scene_hash, sim))
-        .at_run(format!("checkpoint {}", path.display()))
+        .at_run(format!("checkpoint {}: cannot write", path.display()))
 }
 
 struct Reader<'a> {

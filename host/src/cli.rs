@@ -23,7 +23,8 @@ Examples:
   sdpd check melt.toml                      # counts, time-step limits, memory, run time
   sdpd run melt.toml --steps 1000 --set fluid.kt=2e-14
   sdpd resume out/default.ckpt --steps 2000
-  sdpd inspect out/default.mcap";
+  sdpd inspect out/default.mcap
+  sdpd recover out/default.mcap.part        # the trace of a killed run";
 
 /// The `sdpd` command line.
 #[derive(Parser, Debug)]
@@ -58,7 +59,17 @@ enum Command {
     Inspect {
         /// MCAP trace written by `sdpd run`.
         trace: PathBuf,
+        /// Show what is readable of a damaged trace (with a warning) instead of
+        /// refusing it.
+        #[arg(long)]
+        salvage: bool,
     },
+    /// Make a finished trace of an unfinished or damaged one: every intact record
+    /// up to the cut, and an end record saying so.
+    #[command(after_help = "Examples:
+  sdpd recover out/default.mcap.part          # writes out/default.mcap
+  sdpd recover runs/a.mcap.part -o runs/a-recovered.mcap")]
+    Recover(crate::recover::RecoverArgs),
     /// Continue a run from a checkpoint.
     #[command(after_help = "Examples:
   sdpd resume out/default.ckpt                # on to the scene's `steps`
@@ -91,9 +102,13 @@ struct SceneArgs {
 
 #[derive(Args, Debug, Clone)]
 struct OutArgs {
-    /// MCAP trace to write [default: out/<name>.mcap].
+    /// MCAP trace to write [default: run: out/<name>.mcap; resume:
+    /// out/<name>-from-<step>.mcap].
     #[arg(long, value_name = "PATH")]
     out: Option<PathBuf>,
+    /// Replace an existing trace or checkpoint at the output paths (else refused).
+    #[arg(long)]
+    overwrite: bool,
     /// Checkpoint to write [default: the trace path with .ckpt].
     #[arg(long, value_name = "PATH")]
     checkpoint: Option<PathBuf>,
@@ -255,7 +270,7 @@ pub fn load(arg: &str, sets: &[(String, toml::Value)]) -> Result<(Spec, Source, 
     Ok((spec, src, sizes))
 }
 
-fn outputs(o: &OutArgs, default: PathBuf) -> Outputs {
+fn outputs(o: &OutArgs, default: PathBuf, continues: Option<PathBuf>) -> Outputs {
     let trace = o.out.clone().unwrap_or(default);
     let checkpoint = o
         .checkpoint
@@ -266,7 +281,28 @@ fn outputs(o: &OutArgs, default: PathBuf) -> Outputs {
         checkpoint,
         quiet: o.quiet,
         print_hash: o.print_hash,
+        overwrite: o.overwrite,
+        continues,
     }
+}
+
+/// The thread runner of `--threads n`: refused (exit 2) above
+/// [`max_threads`].
+pub fn threads(n: usize) -> Result<crate::parallel::Threads> {
+    let most = max_threads();
+    if n > most {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        return Err(Failure::input(format!(
+            "--threads {n}: allowed 0 (one per core) to {most} (this machine has {cores} cores; more threads than cores only wait for one another)"
+        )));
+    }
+    Ok(crate::parallel::Threads::new(n))
+}
+
+/// The most threads `--threads` accepts: four per core, at least 16.
+pub fn max_threads() -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    (4 * cores).max(16)
 }
 
 fn same_path(a: &Path, b: &Path) -> bool {
@@ -296,9 +332,9 @@ fn cmd_run(a: &RunArgs) -> Result<()> {
     let sets = sets(&a.scene_args, Some(&a.out))?;
     let (spec, src, sizes) = load(arg, &sets)?;
     warn_build(&spec);
-    let out = outputs(&a.out, default_trace(&spec.name));
+    let threads = threads(a.exec.threads)?;
+    let out = outputs(&a.out, default_trace(&spec.name), None);
     check_distinct(&out)?;
-    let threads = crate::parallel::Threads::new(a.exec.threads);
     run_new(&spec, &src, sizes, &out, a.scene_args.force, threads)
 }
 
@@ -330,6 +366,7 @@ pub fn run_new(
 }
 
 fn cmd_resume(a: &ResumeArgs) -> Result<()> {
+    let runner = threads(a.exec.threads)?;
     let ck = checkpoint::read(&a.checkpoint_file)?;
     let name = a.checkpoint_file.display().to_string();
     let origin = format!("scene stored in checkpoint {name}");
@@ -385,7 +422,7 @@ fn cmd_resume(a: &ResumeArgs) -> Result<()> {
         )));
     }
     let default = Path::new("out").join(format!("{}-from-{}.mcap", spec.name, ck.step));
-    let out = outputs(&a.out, default);
+    let out = outputs(&a.out, default, Some(a.checkpoint_file.clone()));
     check_distinct(&out)?;
     let mut store = HeapStore::new(sizes);
     let mut sim = ck
@@ -400,7 +437,7 @@ fn cmd_resume(a: &ResumeArgs) -> Result<()> {
         scene_hash: hash,
         until,
         resumed_from: Some(format!("{name} at step {}", ck.step)),
-        threads: crate::parallel::Threads::new(a.exec.threads),
+        threads: runner,
     };
     run::run(&mut sim, &job, &out).map(|_| ())
 }
@@ -420,6 +457,8 @@ fn cmd_check(a: &CheckArgs) -> Result<()> {
     let mut sim = setup::build(&spec, &src, &mut store)?;
     let limits: Limits = start_limits(&sim);
     let (bname, blim) = limits.binding();
+    crate::trace::log_time_scale(spec.config.dt, spec.steps)
+        .map_err(|e| Failure::input(format!("{}: {e}", src.origin)))?;
     let c = &spec.config;
     let l = &spec.lattice;
     let dt = c.dt;
@@ -605,11 +644,18 @@ pub fn main() -> i32 {
         }
     };
     install_signal_handler();
+    if let Err(f) = setup::check_memory_env() {
+        eprintln!("error: {}", f.msg);
+        return f.code as i32;
+    }
     let r = match &cli.command {
         Command::Run(a) => cmd_run(a),
         Command::Check(a) => cmd_check(a),
         Command::Scenes(a) => cmd_scenes(a),
-        Command::Inspect { trace } => crate::inspect::report(trace).map(|s| print!("{s}")),
+        Command::Inspect { trace, salvage } => {
+            crate::inspect::report_with(trace, *salvage).map(|s| print!("{s}"))
+        }
+        Command::Recover(a) => crate::recover::cmd_recover(a),
         Command::Resume(a) => cmd_resume(a),
         Command::Analyze(a) => crate::analyze::cmd_analyze(a),
         Command::Sweep(a) => crate::analyze::cmd_sweep(a),

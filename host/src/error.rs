@@ -70,6 +70,22 @@ pub fn fmax(a: f64, b: f64) -> f64 {
     if a > b { a } else { b }
 }
 
+/// The cause of an error in words: the innermost error of its source chain (for
+/// an I/O error inside an MCAP error, the operating system's words, e.g. `No space
+/// left on device (os error 28)`), after the outer one when that adds something.
+pub fn cause(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut inner = e;
+    while let Some(s) = inner.source() {
+        inner = s;
+    }
+    let (outer, deepest) = (e.to_string(), inner.to_string());
+    if std::ptr::addr_eq(inner, e) || outer.starts_with("I/O error") {
+        deepest
+    } else {
+        format!("{outer}: {deepest}")
+    }
+}
+
 /// Result of the frontend.
 pub type Result<T, E = Failure> = std::result::Result<T, E>;
 
@@ -87,5 +103,18 @@ impl<T, E: fmt::Display> InputContext<T> for std::result::Result<T, E> {
     }
     fn at_run(self, ctx: impl fmt::Display) -> Result<T> {
         self.map_err(|e| Failure::sim(format!("{ctx}: {e}")))
+    }
+}
+
+/// Attach context to a write error as a run failure (exit 3), with its cause in
+/// words ([`cause`]).
+pub trait WriteContext<T> {
+    /// Map the error to a [`Failure::sim`] with `ctx` in front.
+    fn written(self, ctx: impl fmt::Display) -> Result<T>;
+}
+
+impl<T, E: std::error::Error + 'static> WriteContext<T> for std::result::Result<T, E> {
+    fn written(self, ctx: impl fmt::Display) -> Result<T> {
+        self.map_err(|e| Failure::sim(format!("{ctx}: {}", cause(&e))))
     }
 }

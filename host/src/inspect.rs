@@ -1,6 +1,9 @@
 //! `sdpd inspect`: channels, message counts, step range, how the run ended, and the
 //! scene stored in a trace. Reads finished traces through their summary and
-//! unfinished ones (`.part`) by streaming as far as they go.
+//! unfinished ones (`.part`) by streaming as far as they go. Every chunk's CRC is
+//! checked and the end record compared with what was read
+//! ([`crate::salvage::scan`]): a damaged trace is refused (exit 2) unless the
+//! caller salvages what is readable ([`check_intact`]).
 
 use crate::error::{Failure, InputContext, Result};
 use mcap::records::Record;
@@ -38,6 +41,74 @@ pub struct TraceInfo {
     pub finished: bool,
     /// Why reading stopped early, for an unfinished trace.
     pub truncated: Option<String>,
+    /// What is damaged (empty for an intact trace; a `.part` cut off by a killed
+    /// run is not damaged).
+    pub problems: Vec<String>,
+}
+
+/// What is damaged in the trace `buf`: a record that does not read (a chunk whose
+/// CRC or compression fails) before the end of the file, a summary that does not
+/// read or counts other messages than the data holds, a finished file without its
+/// end record, or an end record whose last step is not the last step read.
+pub fn problems(buf: &[u8]) -> Vec<String> {
+    let scan = crate::salvage::scan(buf);
+    let mut out = Vec::new();
+    if let Some(p) = &scan.problem
+        && (scan.end_magic || !scan.cut_short)
+    {
+        out.push(p.clone());
+    }
+    let reached = scan.step_reached();
+    if scan.end_magic {
+        match mcap::Summary::read(buf) {
+            Err(e) => out.push(format!("the summary does not read: {e}")),
+            Ok(None) => out.push("the file has no summary".into()),
+            Ok(Some(sum)) => {
+                if let Some(st) = sum.stats
+                    && scan.problem.is_none()
+                    && st.message_count != scan.messages()
+                {
+                    out.push(format!(
+                        "{} messages read, but the summary counts {}",
+                        scan.messages(),
+                        st.message_count
+                    ));
+                }
+            }
+        }
+        if scan.problem.is_none() && !scan.data_end {
+            out.push("the data section has no end".into());
+        }
+        if scan.end().is_none() {
+            out.push("no sdpd.end record was read".into());
+        }
+    }
+    if let Some(e) = scan.end()
+        && let Some(last) = e.map.get("last_step").and_then(|v| v.parse::<u64>().ok())
+        && let Some(r) = reached
+        && r != last
+    {
+        out.push(format!(
+            "the end record says the run ended at step {last}, but the readable records end at step {r}"
+        ));
+    }
+    out
+}
+
+/// Refuse (exit 2) a damaged trace, naming the file and what is wrong; with
+/// `salvage`, warn on stderr instead and go on with what is readable.
+pub fn check_intact(name: &str, info: &TraceInfo, salvage: bool) -> Result<()> {
+    if info.problems.is_empty() {
+        return Ok(());
+    }
+    let what = info.problems.join("; ");
+    if salvage {
+        eprintln!("warning: trace {name} is damaged: {what}; using what is readable (--salvage)");
+        return Ok(());
+    }
+    Err(Failure::input(format!(
+        "trace {name} is damaged: {what}: allowed an intact trace (--salvage uses what is readable; sdpd recover {name} -o NEW.mcap writes a trace of the intact part)"
+    )))
 }
 
 fn span(r: &mut Option<(u64, u64)>, x: u64) {
@@ -56,6 +127,7 @@ pub fn read(name: &str, buf: &[u8]) -> Result<TraceInfo> {
     }
     let mut info = TraceInfo {
         finished: mcap::Summary::read(buf).ok().flatten().is_some(),
+        problems: problems(buf),
         ..TraceInfo::default()
     };
     let mut observables: Option<u16> = None;
@@ -122,11 +194,20 @@ pub fn read(name: &str, buf: &[u8]) -> Result<TraceInfo> {
 
 /// The `inspect` report.
 pub fn report(path: &Path) -> Result<String> {
+    report_with(path, false)
+}
+
+/// The `inspect` report; `salvage`: of what is readable of a damaged trace (else
+/// refused, [`check_intact`]).
+pub fn report_with(path: &Path, salvage: bool) -> Result<String> {
     let name = path.display().to_string();
     let buf = std::fs::read(path).input(format!("trace {name}"))?;
     let info = read(&name, &buf)?;
+    check_intact(&name, &info, salvage)?;
     let mut s = String::new();
-    let state = if info.finished {
+    let state = if !info.problems.is_empty() {
+        format!("DAMAGED: {}", info.problems.join("; "))
+    } else if info.finished {
         "finished".to_string()
     } else {
         format!(

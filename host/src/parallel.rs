@@ -75,6 +75,15 @@ impl Threads {
         self.threads
     }
 
+    /// Start the worker threads now (else at the first pass that uses them), or
+    /// return the operating system's error when it refuses one.
+    pub fn start(&mut self) -> std::io::Result<()> {
+        if self.threads > 1 && self.pool.is_none() {
+            self.pool = Some(Pool::try_new(self.threads - 1)?);
+        }
+        Ok(())
+    }
+
     /// The pool, started on first use.
     fn pool(&mut self) -> &mut Pool {
         let workers = self.threads - 1;

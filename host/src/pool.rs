@@ -95,8 +95,15 @@ impl std::fmt::Debug for Pool {
 }
 
 impl Pool {
-    /// A pool of `workers` threads besides the caller's.
+    /// A pool of `workers` threads besides the caller's. Panics if the operating
+    /// system refuses a thread: use [`Pool::try_new`] where that can happen.
     pub fn new(workers: usize) -> Self {
+        Self::try_new(workers).expect("the operating system starts a worker thread")
+    }
+
+    /// A pool of `workers` threads besides the caller's, or the operating system's
+    /// error when it refuses one (the threads started so far are ended).
+    pub fn try_new(workers: usize) -> std::io::Result<Self> {
         let shared = Arc::new(Shared {
             task: Mutex::new(None),
             started: AtomicU64::new(0),
@@ -106,16 +113,18 @@ impl Pool {
             sleep: Mutex::new(()),
             wake: Condvar::new(),
         });
-        let workers = (1..=workers)
-            .map(|index| {
-                let shared = Arc::clone(&shared);
-                std::thread::Builder::new()
-                    .name(format!("sdpd-worker-{index}"))
-                    .spawn(move || work(&shared, index))
-                    .expect("the operating system starts a worker thread")
-            })
-            .collect();
-        Pool { shared, workers }
+        let mut pool = Pool {
+            shared: Arc::clone(&shared),
+            workers: Vec::with_capacity(workers.min(1024)),
+        };
+        for index in 1..=workers {
+            let shared = Arc::clone(&shared);
+            let w = std::thread::Builder::new()
+                .name(format!("sdpd-worker-{index}"))
+                .spawn(move || work(&shared, index))?;
+            pool.workers.push(w);
+        }
+        Ok(pool)
     }
 
     /// The number of threads a task runs on: the caller's and the workers'.

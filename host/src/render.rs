@@ -18,11 +18,30 @@ pub fn real(x: Real) -> String {
     toml_float(format!("{:?}", x as f64))
 }
 
-/// A number for messages: at most 6 significant digits.
+/// A number for messages: at most 6 significant digits ([`num`]).
 pub fn short(x: f64) -> String {
     let s = format!("{x:.6e}");
     let v: f64 = s.parse().unwrap_or(x);
-    format!("{v}")
+    num(v)
+}
+
+/// A number for messages, in full (it parses back to `x`): plain when its
+/// magnitude is in [1e-4, 1e6) or zero, else in scientific notation (`1e-300`,
+/// not three hundred digits).
+///
+/// ```
+/// assert_eq!(sdpd_cli::render::num(0.25), "0.25");
+/// assert_eq!(sdpd_cli::render::num(1e-300), "1e-300");
+/// assert_eq!(sdpd_cli::render::num(-3.5e308), "-inf");
+/// assert_eq!(sdpd_cli::render::num(1e308), "1e308");
+/// ```
+pub fn num(x: f64) -> String {
+    let a = if x < 0.0 { -x } else { x };
+    if a == 0.0 || !x.is_finite() || (1e-4..1e6).contains(&a) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
 }
 
 fn toml_float(s: String) -> String {

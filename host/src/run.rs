@@ -1,6 +1,8 @@
 //! The run loop shared by `sdpd run` and `sdpd resume`: steps, trace messages at
 //! their cadences, checkpoints (each flushes the trace), progress, and a clean end
-//! on success, on Ctrl-C/SIGTERM and on a failed step.
+//! on success, on Ctrl-C/SIGTERM, on a failed step and on a failed write (a full
+//! disk, a folder made read-only): the outputs are held exclusively for the run
+//! ([`crate::lock`]), and an existing output is replaced only when asked.
 
 use crate::checkpoint;
 use crate::error::{Code, Failure, Result};
@@ -27,6 +29,50 @@ pub struct Outputs {
     pub quiet: bool,
     /// Print `state-hash: 0x...` as the last stdout line.
     pub print_hash: bool,
+    /// Replace an existing trace or checkpoint (`--overwrite`).
+    pub overwrite: bool,
+    /// A checkpoint the run may replace without `overwrite`: the one a resume
+    /// continues from.
+    pub continues: Option<PathBuf>,
+}
+
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => a == b,
+    }
+}
+
+/// Refuse (exit 2) to replace an existing trace, an unfinished trace (`.part`) or
+/// a checkpoint unless `out.overwrite`. Call with the stems held.
+pub fn claim_outputs(out: &Outputs) -> Result<()> {
+    if out.overwrite {
+        return Ok(());
+    }
+    let t = &out.trace;
+    if t.exists() {
+        return Err(Failure::input(format!(
+            "trace {}: exists (the trace of an earlier run): allowed a path with no file, or --overwrite to replace it",
+            t.display()
+        )));
+    }
+    let part = crate::trace::part_path(t);
+    if part.exists() {
+        return Err(Failure::input(format!(
+            "trace {}: an unfinished trace of an earlier run is there ({}): allowed a path with no file (keep what it holds with: sdpd recover {}), or --overwrite to replace it",
+            t.display(),
+            part.display(),
+            part.display()
+        )));
+    }
+    let c = &out.checkpoint;
+    if c.exists() && !out.continues.as_deref().is_some_and(|k| same_file(k, c)) {
+        return Err(Failure::input(format!(
+            "checkpoint {}: exists (the checkpoint of an earlier run): allowed a path with no file, or --overwrite to replace it",
+            c.display()
+        )));
+    }
+    Ok(())
 }
 
 /// The default trace of a scene: `out/<name>.mcap`.
@@ -53,6 +99,33 @@ pub struct Job<'s> {
     pub resumed_from: Option<String>,
     /// Threads of each step (the trajectory is the same for any count).
     pub threads: crate::parallel::Threads,
+}
+
+/// A write that failed during a run.
+struct Fault {
+    /// Whether the trace failed (else the checkpoint).
+    trace: bool,
+    /// The message, with the cause in words.
+    msg: String,
+    /// The step being written.
+    step: u64,
+}
+
+impl Fault {
+    fn trace(e: Failure, step: u64) -> Self {
+        Fault {
+            trace: true,
+            msg: e.msg,
+            step,
+        }
+    }
+    fn checkpoint(e: Failure, step: u64) -> Self {
+        Fault {
+            trace: false,
+            msg: e.msg,
+            step,
+        }
+    }
 }
 
 fn due(every: u64, step: u64) -> bool {
@@ -114,6 +187,12 @@ fn suggestion(sim: &Sim<'_>, e: &StepError) -> String {
 pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
     let spec = job.spec;
     let mut threads = job.threads.clone();
+    threads.start().map_err(|e| {
+        Failure::input(format!(
+            "--threads {}: the operating system refused a thread ({e}): allowed fewer threads",
+            threads.count()
+        ))
+    })?;
     let o = spec.output;
     let meta = Meta {
         scene_toml: job.scene_toml.to_string(),
@@ -123,8 +202,17 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
         units: spec.units.name(),
         first_step: sim.step_count(),
         dt: spec.config.dt,
+        last_step: job.until,
         resumed_from: job.resumed_from.clone(),
     };
+    // Refuse what cannot be written before anything is: the log-time scale, a
+    // held stem, an existing output, an unwritable folder.
+    crate::trace::log_time_scale(spec.config.dt, job.until).map_err(Failure::input)?;
+    let _locks = crate::lock::acquire_all(&[
+        (out.trace.as_path(), "trace"),
+        (out.checkpoint.as_path(), "checkpoint"),
+    ])?;
+    claim_outputs(out)?;
     probe_outputs(out)?;
     let ks = o.wave_numbers(&spec.config);
     let mut trace = Trace::create(&out.trace, &meta, &o, &ks)?;
@@ -133,6 +221,10 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
     let dt = spec.config.dt;
     let mut warned = false;
     let mut checkpoints = 0u64;
+    // The step of the last checkpoint this run wrote.
+    let mut saved: Option<u64> = None;
+    // The first write that failed (`Fault::Trace` leaves the trace unwritable).
+    let mut fault: Option<Fault> = None;
     // The kinetic temperature of every observation, for the summary's time average.
     let mut temperature = sdpd::stats::BlockAverage::<64>::new();
 
@@ -147,13 +239,17 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
             Ok(None)
         };
 
-    if let Some(t) = record(&mut trace, sim, o.frames_every > 0, o.observe_every > 0)? {
-        progress.temperature(t as f64);
-        temperature.push(t as f64);
+    match record(&mut trace, sim, o.frames_every > 0, o.observe_every > 0) {
+        Ok(Some(t)) => {
+            progress.temperature(t as f64);
+            temperature.push(t as f64);
+        }
+        Ok(None) => {}
+        Err(e) => fault = Some(Fault::trace(e, sim.step_count())),
     }
     let mut failure: Option<StepError> = None;
     let mut interrupted = false;
-    while sim.step_count() < job.until {
+    while fault.is_none() && sim.step_count() < job.until {
         if STOP.load(Ordering::Relaxed) {
             interrupted = true;
             break;
@@ -164,33 +260,64 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
         }
         let s = sim.step_count();
         let obs = due(o.observe_every, s);
-        if let Some(t) = record(&mut trace, sim, due(o.frames_every, s), obs)? {
-            progress.temperature(t as f64);
-            temperature.push(t as f64);
-            let (name, lim) = current_limits(sim).binding();
-            if dt > lim && !warned {
-                warned = true;
-                progress.note(&format!(
-                    "warning: step {s}: time.dt = {} is above the binding {name} limit {lim:.3e} of the current state (|v|max = {:.3e})",
-                    real(dt),
-                    sim.max_speed()
-                ));
+        match record(&mut trace, sim, due(o.frames_every, s), obs) {
+            Ok(Some(t)) => {
+                progress.temperature(t as f64);
+                temperature.push(t as f64);
+                let (name, lim) = current_limits(sim).binding();
+                if dt > lim && !warned {
+                    warned = true;
+                    progress.note(&format!(
+                        "warning: step {s}: time.dt = {} is above the binding {name} limit {lim:.3e} of the current state (|v|max = {:.3e})",
+                        real(dt),
+                        sim.max_speed()
+                    ));
+                }
+            }
+            Ok(None) => {}
+            Err(e) => {
+                fault = Some(Fault::trace(e, s));
+                break;
             }
         }
         if due(o.checkpoint_every, s) && s < job.until {
-            checkpoint::save(&out.checkpoint, job.scene_toml, job.scene_hash, sim)?;
-            trace.flush()?;
+            if let Err(e) = checkpoint::save(&out.checkpoint, job.scene_toml, job.scene_hash, sim) {
+                fault = Some(Fault::checkpoint(e, s));
+                break;
+            }
+            saved = Some(s);
             checkpoints += 1;
+            if let Err(e) = trace.flush() {
+                fault = Some(Fault::trace(e, s));
+                break;
+            }
         }
         progress.update(s);
     }
     progress.finish();
+    let last = sim.step_count();
     // The last state (the last good one after a failure) always ends the trace.
-    record(&mut trace, sim, o.frames_every > 0, o.observe_every > 0)?;
-    checkpoint::save(&out.checkpoint, job.scene_toml, job.scene_hash, sim)?;
-    checkpoints += 1;
+    if !fault.as_ref().is_some_and(|f| f.trace)
+        && let Err(e) = record(&mut trace, sim, o.frames_every > 0, o.observe_every > 0)
+    {
+        fault.get_or_insert(Fault::trace(e, last));
+    }
+    // And a checkpoint of it, unless the checkpoint's folder refused one already.
+    let mut checkpoint_error = None;
+    if !fault.as_ref().is_some_and(|f| !f.trace) {
+        match checkpoint::save(&out.checkpoint, job.scene_toml, job.scene_hash, sim) {
+            Ok(()) => {
+                saved = Some(last);
+                checkpoints += 1;
+            }
+            Err(e) => {
+                checkpoint_error = Some(e.msg.clone());
+                fault.get_or_insert(Fault::checkpoint(e, last));
+            }
+        }
+    }
     let hash = sim.state_hash();
-    let status = if failure.is_some() {
+    let status = if failure.is_some() || fault.is_some() {
         "failed"
     } else if interrupted {
         "interrupted"
@@ -198,14 +325,66 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
         "completed"
     };
     let path = trace.path().to_path_buf();
+    let part = trace.part().to_path_buf();
     let counts = trace.counts;
-    trace.finish(&End {
+    let end = End {
         status,
-        last_step: sim.step_count(),
+        last_step: last,
         state_hash: hash,
-        error: failure.map(|e| e.to_string()),
-    })?;
-    let last = sim.step_count();
+        error: match (&failure, &fault) {
+            (Some(e), _) => Some(e.to_string()),
+            (None, Some(f)) => Some(f.msg.clone()),
+            (None, None) => None,
+        },
+    };
+    let finished = if fault.as_ref().is_some_and(|f| f.trace) {
+        trace.abandon();
+        Err(())
+    } else {
+        trace.finish(&end).map_err(|e| {
+            fault.get_or_insert(Fault::trace(e, last));
+        })
+    };
+    if let Some(f) = fault {
+        // What was kept, in words.
+        let mut end = end.record();
+        end.insert("status".into(), "failed".into());
+        end.insert("error".into(), f.msg.clone());
+        end.remove("state_hash");
+        let kept_trace = match finished {
+            Ok(p) => format!("trace {} finished to step {last}", p.display()),
+            Err(()) => match crate::trace::seal(&part, &path, &end) {
+                Ok(k) => format!(
+                    "trace {} finished to step {k} (after the last record that fit)",
+                    path.display()
+                ),
+                Err(e) => format!(
+                    "trace {} is unfinished ({e}); it holds what was written before (keep it with: sdpd recover {})",
+                    part.display(),
+                    part.display()
+                ),
+            },
+        };
+        let kept_checkpoint = match saved {
+            Some(k) => format!(
+                "checkpoint {} at step {k} (continue with: sdpd resume {})",
+                out.checkpoint.display(),
+                out.checkpoint.display()
+            ),
+            None => match &job.resumed_from {
+                Some(r) => format!("no checkpoint of this run (it continued from {r})"),
+                None => "no checkpoint".into(),
+            },
+        };
+        let also = match checkpoint_error {
+            Some(e) if f.trace => format!("; the last checkpoint failed too: {e}"),
+            _ => String::new(),
+        };
+        return Err(Failure::sim(format!(
+            "{} (at step {}){also}; kept: {kept_trace}; {kept_checkpoint}",
+            f.msg, f.step
+        )));
+    }
     let held = format!(
         "trace {} and checkpoint {} hold the run to step {last}",
         path.display(),

@@ -544,7 +544,10 @@ fn validate(f: File, src: &Source) -> Result<Spec> {
             if c <= 0.0 {
                 return Err(src.bad(
                     "eos.c",
-                    format!("eos.c = {c} is out of range: allowed > 0 and finite"),
+                    format!(
+                        "eos.c = {} is out of range: allowed > 0 and finite",
+                        crate::render::num(c as f64)
+                    ),
                 ));
             }
             (Eos::p0_for_sound_speed(rho0, c, gamma), Some(c))
@@ -605,7 +608,8 @@ fn validate(f: File, src: &Source) -> Result<Spec> {
                 return Err(src.bad(
                     "time.dt_fraction",
                     format!(
-                        "time.dt_fraction = {fr} is out of range: allowed 0 < dt_fraction <= 1"
+                        "time.dt_fraction = {} is out of range: allowed 0 < dt_fraction <= 1",
+                        crate::render::num(fr as f64)
                     ),
                 ));
             }
@@ -810,7 +814,10 @@ fn check_params(spec: &Spec, src: &Source) -> Result<()> {
     spec.lattice.validate().map_err(|e| match e {
         sdpd::scene::SceneError::Jitter(j) => src.bad(
             "box.jitter",
-            format!("box.jitter = {j} is out of range: allowed 0 <= jitter < 0.5"),
+            format!(
+                "box.jitter = {} is out of range: allowed 0 <= jitter < 0.5",
+                crate::render::num(j as f64)
+            ),
         ),
         sdpd::scene::SceneError::ChainsDoNotFit { needed, available } => {
             let placement = spec.lattice.placement.name();

@@ -34,6 +34,21 @@ pub fn memory_limit() -> u64 {
     16 << 30
 }
 
+/// Refuse (exit 2) an `SDPD_MAX_MEMORY` that is not a whole number of bytes
+/// (which [`memory_limit`] would otherwise ignore).
+pub fn check_memory_env() -> Result<()> {
+    match std::env::var("SDPD_MAX_MEMORY") {
+        Ok(v) if v.trim().parse::<u64>().is_err() => Err(Failure::input(format!(
+            "SDPD_MAX_MEMORY = {v:?}: allowed a whole number of bytes, 0 to {} (e.g. SDPD_MAX_MEMORY=8589934592 for 8 GiB), or unset for 80% of the available memory",
+            u64::MAX
+        ))),
+        Err(std::env::VarError::NotUnicode(v)) => Err(Failure::input(format!(
+            "SDPD_MAX_MEMORY = {v:?}: allowed a whole number of bytes"
+        ))),
+        _ => Ok(()),
+    }
+}
+
 /// Bytes in words: `1.5 MiB`.
 pub fn bytes(n: u128) -> String {
     let units = ["B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"];

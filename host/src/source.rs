@@ -120,6 +120,29 @@ impl Source {
             return Failure::input(format!("{}: {msg}", self.origin));
         };
         let (l, c) = line_col(&self.text, span.start);
+        // `duplicate key`, reported at the key: name it, in its table.
+        if msg.starts_with("duplicate key") {
+            let key = self
+                .text
+                .get(span.clone())
+                .unwrap_or("")
+                .trim()
+                .trim_matches('"');
+            let table = self.text[..span.start]
+                .lines()
+                .rev()
+                .map(str::trim)
+                .find(|l| l.starts_with('[') && !l.starts_with("[["))
+                .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
+            let full = match table {
+                Some(t) if !key.contains('.') => format!("{t}.{key}"),
+                _ => key.to_string(),
+            };
+            return Failure::input(format!(
+                "{}:{l}:{c}: {full} is given twice: allowed each key once",
+                self.origin
+            ));
+        }
         let doc = DeTable::parse(&self.text).ok();
         // `missing field `dx``, reported at its table: name the full key.
         if let Some(field) = msg
@@ -213,7 +236,10 @@ pub fn param_failure(e: &ParamError, spec: &Spec, src: &Source) -> Failure {
             // The core reports the value as f64; show it at the working precision.
             let value = crate::render::real(value as sdpd::Real);
             let shown = if key == "eos.c" {
-                format!("eos.c = {} (eos.p0 = {value})", spec.eos_c.unwrap_or(0.0))
+                format!(
+                    "eos.c = {} (eos.p0 = {value})",
+                    crate::render::num(spec.eos_c.unwrap_or(0.0) as f64)
+                )
             } else {
                 format!("{key} = {value}")
             };
@@ -241,9 +267,11 @@ pub fn param_failure(e: &ParamError, spec: &Spec, src: &Source) -> Failure {
             src.bad(
                 &format!("box.n[{a}]"),
                 format!(
-                    "box.n[{a}] = {} (length {length}) is smaller than the kernel needs: \
-                     allowed box.n[{a}] * box.dx >= 3 * kernel.support = {min_len}, i.e. box.n[{a}] >= {need}",
+                    "box.n[{a}] = {} (length {}) is smaller than the kernel needs: \
+                     allowed box.n[{a}] * box.dx >= 3 * kernel.support = {min_len}, i.e. box.n[{a}] >= {}",
                     spec.lattice.n[a],
+                    crate::render::num(length),
+                    crate::render::num(need),
                 ),
             )
         }

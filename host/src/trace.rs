@@ -4,9 +4,12 @@
 //! `sdpd.end` record with how the run ended. Chunked, zstd-compressed.
 //!
 //! The file is written as `<path>.part` and renamed to `<path>` when finished (also
-//! after Ctrl-C or a failed step), so a file at `<path>` is always complete.
+//! after Ctrl-C or a failed step), so a file at `<path>` is always complete. The
+//! run holds the stem while it writes ([`crate::lock`]), so the name is its own.
+//! When the file cannot be written to the end (a full disk), [`seal`] finishes it
+//! after its last intact record ([`crate::salvage`]).
 
-use crate::error::{InputContext, Result};
+use crate::error::{Failure, InputContext, Result, WriteContext};
 use crate::scenefile::Output;
 use base64::Engine as _;
 use mcap::records::{MessageHeader, Metadata};
@@ -31,6 +34,10 @@ pub const SCHEMAS: [&str; 4] = [
 ];
 /// Bytes per point in `/particles`: x, y, z, vx as float32, kind as uint32.
 pub const POINT_STRIDE: usize = 20;
+/// Uncompressed bytes of a chunk (a quarter of the mcap default): a killed run
+/// loses at most the chunk it was writing. On the default scene the trace is 0.5%
+/// larger than with 1 MiB chunks and the run time is the same within its noise.
+pub const CHUNK_BYTES: u64 = 256 * 1024;
 /// Frame id of every message.
 pub const FRAME_ID: &str = "sdpd";
 
@@ -42,6 +49,30 @@ pub fn ticks_per_time_unit(dt: Real) -> f64 {
         s *= 10.0;
     }
     s
+}
+
+/// Log-time ticks per unit of simulation time for a trace that ends at step
+/// `last_step`: [`ticks_per_time_unit`], divided by ten while the log time of the
+/// last step, `last_step * dt * S`, would not fit in the u64 log time (and one step
+/// stays at least one tick). So no log time saturates; a run whose last step
+/// cannot be given one tick per step within u64 (more than about 1.8e18 steps) is
+/// refused with the reason.
+pub fn log_time_scale(dt: Real, last_step: u64) -> Result<f64, String> {
+    let dt = dt as f64;
+    let mut s = ticks_per_time_unit(dt as Real);
+    let limit = u64::MAX as f64;
+    let end = |s: f64| last_step as f64 * dt * s;
+    while end(s) >= limit && dt * s >= 10.0 {
+        s /= 10.0;
+    }
+    if end(s) >= limit {
+        let most = (limit / (dt * s)).floor();
+        return Err(format!(
+            "steps = {last_step} with time.dt = {}: the trace's log time (u64 ticks, at least one per step, {s:e} per time unit) cannot reach step {last_step}: allowed steps <= {most:e}",
+            crate::render::real(dt as Real)
+        ));
+    }
+    Ok(s)
 }
 
 /// Everything the metadata record holds.
@@ -61,6 +92,8 @@ pub struct Meta {
     pub first_step: u64,
     /// Time step.
     pub dt: Real,
+    /// Step the run ends at (sets the log-time scale, [`log_time_scale`]).
+    pub last_step: u64,
     /// Checkpoint this run was resumed from, if any.
     pub resumed_from: Option<String>,
 }
@@ -116,7 +149,9 @@ pub fn part_path(path: &Path) -> PathBuf {
 }
 
 /// Create the folder of `path` and check that a file can be written there, without
-/// leaving anything behind.
+/// leaving anything behind and without touching any other file: the probe is a
+/// new file of a name of this process's own (`<path>.probe.<pid>`), created only
+/// if it does not exist.
 pub fn probe_writable(path: &Path, what: &str) -> Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).input(format!(
@@ -131,10 +166,26 @@ pub fn probe_writable(path: &Path, what: &str) -> Result<()> {
             path.display()
         )));
     }
-    let probe = part_path(path);
-    File::create(&probe).input(format!("{what} {}: cannot write", path.display()))?;
-    let _ = std::fs::remove_file(&probe);
-    Ok(())
+    let mut probe = path.as_os_str().to_owned();
+    probe.push(format!(".probe.{}", std::process::id()));
+    let probe = PathBuf::from(probe);
+    match std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+    {
+        Ok(f) => {
+            drop(f);
+            let _ = std::fs::remove_file(&probe);
+            Ok(())
+        }
+        // Left by an earlier probe of a process with this PID: still writable.
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Ok(()),
+        Err(e) => Err(Failure::input(format!(
+            "{what} {}: cannot write: {e}",
+            path.display()
+        ))),
+    }
 }
 
 impl Trace {
@@ -143,18 +194,34 @@ impl Trace {
     /// hold beyond the always-present fields; `ks` are the wave numbers of `S(k)`
     /// ([`Output::wave_numbers`]).
     pub fn create(path: &Path, meta: &Meta, output: &Output, ks: &[f64]) -> Result<Trace> {
+        let part = part_path(path);
+        let t = Self::create_part(path, &part, meta, output, ks);
+        if t.is_err() {
+            // Nothing of the run is in it yet.
+            let _ = std::fs::remove_file(&part);
+        }
+        t
+    }
+
+    fn create_part(
+        path: &Path,
+        part: &Path,
+        meta: &Meta,
+        output: &Output,
+        ks: &[f64],
+    ) -> Result<Trace> {
         let slabs = output.profile_slabs;
         probe_writable(path, "trace")?;
-        let part = part_path(path);
-        let file = File::create(&part).input(format!("trace {}: cannot write", path.display()))?;
+        let ticks = log_time_scale(meta.dt, meta.last_step).map_err(Failure::input)?;
+        let file = File::create(part).input(format!("trace {}: cannot write", path.display()))?;
         let opts = WriteOptions::new()
             .compression(Some(Compression::Zstd))
             .compression_threads(0)
+            .chunk_size(Some(CHUNK_BYTES))
             .profile("")
             .library(format!("sdpd {}", crate::VERSION));
-        let mut w = opts
-            .create(BufWriter::new(file))
-            .input(format!("trace {}", path.display()))?;
+        let ctx = format!("trace {}: cannot write", part.display());
+        let mut w = opts.create(BufWriter::new(file)).written(&ctx)?;
         let schemas = [
             point_cloud_schema(),
             scene_update_schema(),
@@ -168,12 +235,11 @@ impl Trace {
             let data = serde_json::to_vec(&schemas[i]).expect("schema serialises");
             let sid = w
                 .add_schema(SCHEMAS[i], "jsonschema", &data)
-                .at_run("trace: schema")?;
+                .written(&ctx)?;
             channels[i] = w
                 .add_channel(sid, TOPICS[i], "json", &meta_ch)
-                .at_run("trace: channel")?;
+                .written(&ctx)?;
         }
-        let ticks = ticks_per_time_unit(meta.dt);
         let mut m = BTreeMap::new();
         m.insert("scene".into(), meta.scene_toml.clone());
         m.insert("scene_name".into(), meta.name.clone());
@@ -197,10 +263,10 @@ impl Trace {
             name: "sdpd".into(),
             metadata: m,
         })
-        .at_run("trace: metadata")?;
+        .written(&ctx)?;
         Ok(Trace {
             w,
-            part,
+            part: part.to_path_buf(),
             path: path.to_path_buf(),
             channels,
             seq: 0,
@@ -227,6 +293,16 @@ impl Trace {
         &self.path
     }
 
+    /// The `.part` file being written.
+    pub fn part(&self) -> &Path {
+        &self.part
+    }
+
+    /// Stop writing (after a write error): close the file as it is, for [`seal`].
+    pub fn abandon(self) {
+        drop(self);
+    }
+
     fn log_time(&self, sim: &Sim<'_>) -> u64 {
         let t = (sim.time() as f64 * self.ticks).round();
         if t.is_finite() && t >= 0.0 {
@@ -246,7 +322,7 @@ impl Trace {
         };
         self.w
             .write_to_known_channel(&header, data)
-            .at_run(format!("trace {}", self.part.display()))?;
+            .written(format_args!("trace {}: cannot write", self.part.display()))?;
         self.counts[topic] += 1;
         Ok(())
     }
@@ -417,37 +493,83 @@ impl Trace {
     pub fn flush(&mut self) -> Result<()> {
         self.w
             .flush()
-            .at_run(format!("trace {}", self.part.display()))
+            .written(format_args!("trace {}: cannot write", self.part.display()))
     }
 
     /// Write the `sdpd.end` record and the summary, and rename the file into place.
     pub fn finish(mut self, end: &End) -> Result<PathBuf> {
-        let ctx = format!("trace {}", self.part.display());
-        let mut m = BTreeMap::new();
-        m.insert("status".into(), end.status.into());
-        m.insert("last_step".into(), end.last_step.to_string());
-        m.insert("state_hash".into(), format!("0x{:016x}", end.state_hash));
-        if let Some(e) = &end.error {
-            m.insert("error".into(), e.clone());
-        }
+        let ctx = format!("trace {}: cannot write", self.part.display());
+        let m = end.record();
         self.w
             .write_metadata(&Metadata {
                 name: "sdpd.end".into(),
                 metadata: m,
             })
-            .at_run(&ctx)?;
-        self.w.finish().at_run(&ctx)?;
+            .written(&ctx)?;
+        self.w.finish().written(&ctx)?;
         let file = self
             .w
             .into_inner()
             .into_inner()
             .map_err(|e| e.into_error())
-            .at_run(&ctx)?;
-        file.sync_all().at_run(&ctx)?;
+            .written(&ctx)?;
+        file.sync_all().written(&ctx)?;
         drop(file);
-        std::fs::rename(&self.part, &self.path).at_run(&ctx)?;
+        std::fs::rename(&self.part, &self.path).written(&ctx)?;
         Ok(self.path)
     }
+}
+
+impl End {
+    /// The keys of the `sdpd.end` record.
+    pub fn record(&self) -> BTreeMap<String, String> {
+        let mut m = BTreeMap::new();
+        m.insert("status".into(), self.status.into());
+        m.insert("last_step".into(), self.last_step.to_string());
+        m.insert("state_hash".into(), format!("0x{:016x}", self.state_hash));
+        if let Some(e) = &self.error {
+            m.insert("error".into(), e.clone());
+        }
+        m
+    }
+}
+
+/// Finish the trace `part` in place after its last intact record
+/// ([`crate::salvage::scan`]) with the end record `end` (its `last_step` set to
+/// the last step the kept records hold), and rename it to `path`. The space of
+/// any cut-off record is given back first, so this works on a full disk when the
+/// few kilobytes of the summary fit there. Returns the last step kept; on an
+/// error the file is left as the intact prefix (at `part`, recoverable) and the
+/// error is returned.
+pub fn seal(part: &Path, path: &Path, end: &BTreeMap<String, String>) -> std::io::Result<u64> {
+    use std::io::{Seek, SeekFrom, Write};
+    let buf = std::fs::read(part)?;
+    let scan = crate::salvage::scan(&buf);
+    if scan.meta().is_none() {
+        return Err(std::io::Error::other(
+            "it holds no sdpd metadata record: nothing to keep",
+        ));
+    }
+    let last = scan.step_reached().unwrap_or(0);
+    let mut end = end.clone();
+    end.insert("last_step".into(), last.to_string());
+    let (at, tail) = crate::salvage::tail(&scan, &end);
+    drop(buf);
+    let mut f = std::fs::OpenOptions::new().write(true).open(part)?;
+    f.set_len(at)?;
+    let written = (|| {
+        f.seek(SeekFrom::Start(at))?;
+        f.write_all(&tail)?;
+        f.sync_all()
+    })();
+    if let Err(e) = written {
+        let _ = f.set_len(at);
+        let _ = f.sync_all();
+        return Err(e);
+    }
+    drop(f);
+    std::fs::rename(part, path)?;
+    Ok(last)
 }
 
 /// One `/observables` message.

@@ -84,11 +84,18 @@ pub struct TraceData {
 }
 
 /// Read `path`: bad input (exit 2) when it is missing, not MCAP, not written by
-/// sdpd, or its stored scene does not parse.
+/// sdpd, damaged (a chunk's CRC, the summary, the end record: see
+/// [`crate::inspect::check_intact`]), or its stored scene does not parse.
 pub fn read(path: &Path) -> Result<TraceData> {
+    read_with(path, false)
+}
+
+/// [`read`]; `salvage`: use what is readable of a damaged trace, with a warning.
+pub fn read_with(path: &Path, salvage: bool) -> Result<TraceData> {
     let name = path.display().to_string();
     let buf = std::fs::read(path).input(format!("trace {name}"))?;
     let info = crate::inspect::read(&name, &buf)?;
+    crate::inspect::check_intact(&name, &info, salvage)?;
     let Some(meta) = info.metadata.get("sdpd") else {
         return Err(Failure::input(format!(
             "trace {name}: no `sdpd` metadata record: allowed a trace written by sdpd run"

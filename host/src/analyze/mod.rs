@@ -24,6 +24,10 @@ pub struct AnalyzeArgs {
     /// MCAP traces written by `sdpd run` (several: chain lengths, seeds).
     #[arg(required = true)]
     pub traces: Vec<PathBuf>,
+    /// Use what is readable of a damaged trace (with a warning) instead of
+    /// refusing it.
+    #[arg(long)]
+    pub salvage: bool,
     #[command(flatten)]
     pub out: ReportArgs,
 }
@@ -62,6 +66,11 @@ pub struct Report {
 
 /// Read, check and measure the traces.
 pub fn analyze(paths: &[PathBuf], skip: f64) -> Result<Report> {
+    analyze_with(paths, skip, false)
+}
+
+/// [`analyze`]; `salvage`: use what is readable of damaged traces.
+pub fn analyze_with(paths: &[PathBuf], skip: f64, salvage: bool) -> Result<Report> {
     if !(0.0..0.95).contains(&skip) {
         return Err(Failure::input(format!(
             "--skip {skip}: allowed 0 <= skip < 0.95"
@@ -69,7 +78,7 @@ pub fn analyze(paths: &[PathBuf], skip: f64) -> Result<Report> {
     }
     let mut data = Vec::with_capacity(paths.len());
     for p in paths {
-        data.push(data::read(p)?);
+        data.push(data::read_with(p, salvage)?);
     }
     let data = data::join_segments(data);
     // Traces analysed together must be of one kind: same dimension, and all flows
@@ -138,7 +147,7 @@ pub fn emit(r: &Report, o: &ReportArgs) -> Result<()> {
 
 /// Run `sdpd analyze`.
 pub fn cmd_analyze(a: &AnalyzeArgs) -> Result<()> {
-    let r = analyze(&a.traces, a.out.skip)?;
+    let r = analyze_with(&a.traces, a.out.skip, a.salvage)?;
     emit(&r, &a.out)
 }
 

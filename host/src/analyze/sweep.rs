@@ -35,6 +35,9 @@ pub struct SweepArgs {
     /// Folder of the traces `n<N>-s<seed>.mcap` and their checkpoints.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+    /// Replace existing traces and checkpoints in DIR (else refused).
+    #[arg(long)]
+    pub overwrite: bool,
     #[command(flatten)]
     pub report: ReportArgs,
 }
@@ -99,14 +102,20 @@ pub fn plan(a: &SweepArgs) -> Result<Vec<(SweepRun, Sets)>> {
     Ok(runs)
 }
 
-fn one(scene: &str, sets: &[(String, toml::Value)], r: &SweepRun) -> Result<()> {
-    let (spec, src, sizes) = cli::load(scene, sets)?;
-    let out = Outputs {
+fn outputs(r: &SweepRun, overwrite: bool) -> Outputs {
+    Outputs {
         trace: r.trace.clone(),
         checkpoint: run::checkpoint_for(&r.trace),
         quiet: true,
         print_hash: false,
-    };
+        overwrite,
+        continues: None,
+    }
+}
+
+fn one(scene: &str, sets: &[(String, toml::Value)], r: &SweepRun, overwrite: bool) -> Result<()> {
+    let (spec, src, sizes) = cli::load(scene, sets)?;
+    let out = outputs(r, overwrite);
     // The sweep runs one scene per core already: one thread each.
     cli::run_new(
         &spec,
@@ -121,6 +130,11 @@ fn one(scene: &str, sets: &[(String, toml::Value)], r: &SweepRun) -> Result<()> 
 /// Run `sdpd sweep`.
 pub fn cmd_sweep(a: &SweepArgs) -> Result<()> {
     let runs = plan(a)?;
+    // Refuse existing outputs before any run starts.
+    for (r, _) in &runs {
+        run::claim_outputs(&outputs(r, a.overwrite))
+            .map_err(|e| e.context(format!("sweep run N = {} seed {}", r.beads, r.seed)))?;
+    }
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let jobs = a.jobs.unwrap_or(cores).min(runs.len()).max(1);
     let next = AtomicUsize::new(0);
@@ -142,7 +156,7 @@ pub fn cmd_sweep(a: &SweepArgs) -> Result<()> {
                     }
                     let (r, sets) = &runs[i];
                     let t0 = std::time::Instant::now();
-                    match one(&a.scene, sets, r) {
+                    match one(&a.scene, sets, r, a.overwrite) {
                         Ok(()) => eprintln!(
                             "sweep: N = {} seed {} done in {:.1} s: {}",
                             r.beads,
