@@ -98,6 +98,12 @@ pub fn cmd_recover(a: &RecoverArgs) -> Result<()> {
             ))
         })?,
     };
+    if out.extension().is_some_and(|e| e == "lock") {
+        return Err(Failure::input(format!(
+            "-o {}: ends in .lock, the name of a run's lock file: allowed another extension",
+            out.display()
+        )));
+    }
     if out == a.trace {
         return Err(Failure::input(format!(
             "-o {}: the input itself: allowed another path (recover does not change its input)",

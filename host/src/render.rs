@@ -32,7 +32,7 @@ pub fn short(x: f64) -> String {
 /// ```
 /// assert_eq!(sdpd_cli::render::num(0.25), "0.25");
 /// assert_eq!(sdpd_cli::render::num(1e-300), "1e-300");
-/// assert_eq!(sdpd_cli::render::num(-3.5e308), "-inf");
+/// assert_eq!(sdpd_cli::render::num(f64::NEG_INFINITY), "-inf");
 /// assert_eq!(sdpd_cli::render::num(1e308), "1e308");
 /// ```
 pub fn num(x: f64) -> String {

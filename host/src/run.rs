@@ -46,9 +46,34 @@ fn same_file(a: &Path, b: &Path) -> bool {
 /// Refuse (exit 2) to replace an existing trace, an unfinished trace (`.part`) or
 /// a checkpoint unless `out.overwrite`. Call with the stems held.
 pub fn claim_outputs(out: &Outputs) -> Result<()> {
+    check_names(out)?;
     if out.overwrite {
         return Ok(());
     }
+    claim_existing(out)
+}
+
+/// Refuse output paths named like a lock file (before any lock is taken: the
+/// lock of `x.lock` would be the file itself).
+pub fn check_names(out: &Outputs) -> Result<()> {
+    for (p, what) in [(&out.trace, "trace"), (&out.checkpoint, "checkpoint")] {
+        if p.extension().is_some_and(|e| e == "lock") {
+            return Err(Failure::input(format!(
+                "{what} {}: ends in .lock, the name of a run's lock file: allowed another extension",
+                p.display()
+            )));
+        }
+        if p.is_dir() {
+            return Err(Failure::input(format!(
+                "{what} {}: is a folder: allowed a file path",
+                p.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+fn claim_existing(out: &Outputs) -> Result<()> {
     let t = &out.trace;
     if t.exists() {
         return Err(Failure::input(format!(
@@ -208,6 +233,7 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
     // Refuse what cannot be written before anything is: the log-time scale, a
     // held stem, an existing output, an unwritable folder.
     crate::trace::log_time_scale(spec.config.dt, job.until).map_err(Failure::input)?;
+    check_names(out)?;
     let _locks = crate::lock::acquire_all(&[
         (out.trace.as_path(), "trace"),
         (out.checkpoint.as_path(), "checkpoint"),

@@ -55,7 +55,7 @@ pub fn ticks_per_time_unit(dt: Real) -> f64 {
 /// `last_step`: [`ticks_per_time_unit`], divided by ten while the log time of the
 /// last step, `last_step * dt * S`, would not fit in the u64 log time (and one step
 /// stays at least one tick). So no log time saturates; a run whose last step
-/// cannot be given one tick per step within u64 (more than about 1.8e18 steps) is
+/// cannot be given one tick per step within u64 (beyond 1.8e18 to 1.8e19 steps) is
 /// refused with the reason.
 pub fn log_time_scale(dt: Real, last_step: u64) -> Result<f64, String> {
     let dt = dt as f64;
@@ -860,4 +860,31 @@ pub fn profiles_schema() -> Value {
                 "description": "diagonal [sigma_xx, sigma_yy, sigma_zz] of the Irving-Kirkwood stress of each slab (minus the pressure tensor; output.stress)"}
         }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn log_times_never_saturate() {
+        // The usual scale is unchanged.
+        assert_eq!(log_time_scale(0.015, 4000), Ok(1e9));
+        assert_eq!(log_time_scale(1e-12, 10), Ok(1e12));
+        // dx = 1e9, dt = 1.25e7, 2000 steps: 2.5e10 time units do not fit at 1e9.
+        let s = log_time_scale(1.25e7, 2000).unwrap();
+        assert_eq!(s, 1e8);
+        assert!(2000.0 * 1.25e7 * s < u64::MAX as f64);
+        // Every step at least one tick, the last one within u64.
+        for (dt, n) in [(1e300, 1u64), (3.0, 1 << 60), (0.1, i64::MAX as u64)] {
+            let s = log_time_scale(dt, n).unwrap();
+            assert!(
+                dt * s >= 1.0 && n as f64 * dt * s < u64::MAX as f64,
+                "{dt} {n} {s}"
+            );
+        }
+        // One tick per step cannot reach 9e18 steps when a step is 9 ticks.
+        let e = log_time_scale(0.009, 9_000_000_000_000_000_000).unwrap_err();
+        assert!(e.contains("allowed steps <="), "{e}");
+    }
 }

@@ -262,7 +262,16 @@ fn check_and_run_warn_when_the_build_lacks_the_presets_features() {
         assert!(out.ends_with("ok\n"), "{out}");
         let o = sdpd(
             d.path(),
-            &["run", &f, "--steps", "2", "-q", "--out", "r.mcap"],
+            &[
+                "run",
+                &f,
+                "--steps",
+                "2",
+                "-q",
+                "--out",
+                "r.mcap",
+                "--overwrite",
+            ],
         );
         assert_eq!(o.status.code(), Some(0));
         assert_eq!(

@@ -19,11 +19,21 @@ fn run_2n_equals_run_n_then_resume_n() {
                 "-q",
                 "--out",
                 "whole.mcap",
+                "--overwrite",
             ],
         );
         let half = run_hash(
             d.path(),
-            &["run", scene, "--steps", n, "-q", "--out", "half.mcap"],
+            &[
+                "run",
+                scene,
+                "--steps",
+                n,
+                "-q",
+                "--out",
+                "half.mcap",
+                "--overwrite",
+            ],
         );
         assert_ne!(whole, half);
         let resumed = run_hash(
@@ -36,6 +46,7 @@ fn run_2n_equals_run_n_then_resume_n() {
                 "-q",
                 "--out",
                 "rest.mcap",
+                "--overwrite",
             ],
         );
         assert_eq!(

@@ -100,7 +100,16 @@ fn shown_scene_file_reproduces_the_preset_run() {
         std::fs::write(&f, text).unwrap();
         let a = run_hash(
             d.path(),
-            &["run", name, "--steps", "20", "-q", "--out", "a.mcap"],
+            &[
+                "run",
+                name,
+                "--steps",
+                "20",
+                "-q",
+                "--out",
+                "a.mcap",
+                "--overwrite",
+            ],
         );
         let b = run_hash(
             d.path(),
@@ -112,6 +121,7 @@ fn shown_scene_file_reproduces_the_preset_run() {
                 "-q",
                 "--out",
                 "b.mcap",
+                "--overwrite",
             ],
         );
         assert_eq!(a, b, "{name}");
