@@ -47,7 +47,7 @@ run_one() {
     "$sdpd" run single-chain --steps "$steps" --set "box.n=$box" --set "chains.beads=$n" \
         --set "chains.r0=$r0" --set "chains.k=$k" --set output.observe_every=20 \
         --set output.frames_every=200 --set output.checkpoint_every=0 --quiet \
-        --out "$stem.mcap" > "$stem.log" 2>&1 || rc=$?
+        --out "$stem.mcap" --overwrite > "$stem.log" 2>&1 || rc=$?
     case $rc in
     0) echo "R0 = $r0, K = $kk, N = $n: $steps steps" ;;
     3) echo "R0 = $r0, K = $kk, N = $n: failed: $(grep -o 'step [0-9]*: bond.*R0 = [0-9.]*' "$stem.log")" ;;

@@ -33,7 +33,7 @@ for r in "${runs[@]}"; do
     "$sdpd" run "$scene" --steps $steps --set "box.n=$box" \
         --set chains.count=$count --set output.stress=true \
         --set output.observe_every=$every --set output.frames_every=0 \
-        --set output.checkpoint_every=0 --out "$out/$scene.mcap" -q &
+        --set output.checkpoint_every=0 --out "$out/$scene.mcap" --overwrite -q &
     pids+=($!)
     # Two runs at a time (one per core of a small machine; set JOBS for more).
     if [ ${#pids[@]} -ge "${JOBS:-2}" ]; then wait "${pids[0]}"; pids=("${pids[@]:1}"); fi

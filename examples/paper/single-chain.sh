@@ -29,6 +29,6 @@ mkdir -p "$out"
     --set "box.n=$box" --set output.observe_every=$every --set output.frames_every=0 \
     --set output.checkpoint_every=0 --set output.chains=true \
     --set output.rouse_modes=$modes --set output.structure_factor=24 \
-    --out "$out/traces" --json --csv "$out/tables" --plots "$out/plots" > "$out/report.json"
+    --out "$out/traces" --overwrite --json --csv "$out/tables" --plots "$out/plots" > "$out/report.json"
 "$sdpd" analyze "$out"/traces/*.mcap > "$out/summary.txt"
 cat "$out/summary.txt"
