@@ -59,12 +59,15 @@ pub fn problems(buf: &[u8]) -> Vec<String> {
         out.push(p.clone());
     }
     let reached = scan.step_reached();
+    // The end record: as read, or through the summary's index when the data
+    // before it is damaged.
+    let mut end = scan.end().map(|e| e.map.clone());
     if scan.end_magic {
         match mcap::Summary::read(buf) {
             Err(e) => out.push(format!("the summary does not read: {e}")),
             Ok(None) => out.push("the file has no summary".into()),
             Ok(Some(sum)) => {
-                if let Some(st) = sum.stats
+                if let Some(st) = &sum.stats
                     && scan.problem.is_none()
                     && st.message_count != scan.messages()
                 {
@@ -74,17 +77,25 @@ pub fn problems(buf: &[u8]) -> Vec<String> {
                         st.message_count
                     ));
                 }
+                if end.is_none() {
+                    end = sum
+                        .metadata_indexes
+                        .iter()
+                        .filter(|m| m.name == "sdpd.end")
+                        .find_map(|m| mcap::read::metadata(buf, m).ok())
+                        .map(|m| m.metadata);
+                }
             }
         }
         if scan.problem.is_none() && !scan.data_end {
             out.push("the data section has no end".into());
         }
-        if scan.end().is_none() {
+        if end.is_none() {
             out.push("no sdpd.end record was read".into());
         }
     }
-    if let Some(e) = scan.end()
-        && let Some(last) = e.map.get("last_step").and_then(|v| v.parse::<u64>().ok())
+    if let Some(e) = &end
+        && let Some(last) = e.get("last_step").and_then(|v| v.parse::<u64>().ok())
         && let Some(r) = reached
         && r != last
     {

@@ -330,7 +330,7 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
     }
     // And a checkpoint of it, unless the checkpoint's folder refused one already.
     let mut checkpoint_error = None;
-    if !fault.as_ref().is_some_and(|f| !f.trace) {
+    if fault.as_ref().is_none_or(|f| f.trace) {
         match checkpoint::save(&out.checkpoint, job.scene_toml, job.scene_hash, sim) {
             Ok(()) => {
                 saved = Some(last);
