@@ -129,7 +129,16 @@ fn shown_scene_file_reproduces_the_preset_run() {
         let c = run_hash(
             d.path(),
             &[
-                "run", name, "--steps", "20", "--seed", "7", "-q", "--out", "c.mcap",
+                "run",
+                name,
+                "--steps",
+                "20",
+                "--seed",
+                "7",
+                "-q",
+                "--out",
+                "c.mcap",
+                "--overwrite",
             ],
         );
         assert_ne!(a, c, "{name}");
