@@ -589,25 +589,37 @@ mod tests {
     use mcap::{WriteOptions, records::MessageHeader};
     use std::io::Cursor;
 
-    /// A trace-like MCAP of `n` observations, chunked small and flushed as asked.
-    fn sample(n: u64, chunk: u64) -> Vec<u8> {
+    /// A writer of trace-like MCAP into `sink` (zstd chunks of `chunk` bytes) with
+    /// an `/observables` channel and the `sdpd` metadata of time step `dt`; returns
+    /// the writer and the channel.
+    fn writer<W: std::io::Write + std::io::Seek>(
+        sink: W,
+        chunk: u64,
+        dt: &str,
+    ) -> (mcap::Writer<W>, u16) {
         let mut w = WriteOptions::new()
             .chunk_size(Some(chunk))
             .compression(Some(mcap::Compression::Zstd))
-            .create(Cursor::new(Vec::new()))
+            .create(sink)
             .unwrap();
         let sid = w.add_schema("s", "jsonschema", b"{}").unwrap();
         let ch = w
             .add_channel(sid, "/observables", "json", &BTreeMap::new())
             .unwrap();
         let mut m = BTreeMap::new();
-        m.insert("dt".to_string(), "0.5".to_string());
+        m.insert("dt".to_string(), dt.to_string());
         m.insert("log_time_per_time_unit".to_string(), "1e9".to_string());
         w.write_metadata(&mcap::records::Metadata {
             name: "sdpd".into(),
             metadata: m,
         })
         .unwrap();
+        (w, ch)
+    }
+
+    /// A trace-like MCAP of `n` observations, chunked small and flushed as asked.
+    fn sample(n: u64, chunk: u64) -> Vec<u8> {
+        let (mut w, ch) = writer(Cursor::new(Vec::new()), chunk, "0.5");
         for k in 0..n {
             let data = format!("{{\"step\":{k},\"pad\":\"{}\"}}", "x".repeat(200));
             let h = MessageHeader {
@@ -756,22 +768,7 @@ mod tests {
                 inner: Cursor::new(Vec::new()),
                 room,
             };
-            let mut w = WriteOptions::new()
-                .chunk_size(Some(4096))
-                .create(std::io::BufWriter::new(sink))
-                .unwrap();
-            let sid = w.add_schema("s", "jsonschema", b"{}").unwrap();
-            let ch = w
-                .add_channel(sid, "/observables", "json", &BTreeMap::new())
-                .unwrap();
-            let mut m = BTreeMap::new();
-            m.insert("dt".to_string(), "1".to_string());
-            m.insert("log_time_per_time_unit".to_string(), "1e9".to_string());
-            w.write_metadata(&mcap::records::Metadata {
-                name: "sdpd".into(),
-                metadata: m,
-            })
-            .unwrap();
+            let (mut w, ch) = writer(std::io::BufWriter::new(sink), 4096, "1");
             let mut failed = None;
             for k in 0..10_000u64 {
                 let data = format!("{{\"step\":{k},\"x\":{}}}", k * 7919 % 1000);
