@@ -4,7 +4,7 @@
 #
 #   examples/paper/single-chain-campaign.sh run [DIR]       # advance every run, segment by segment
 #   examples/paper/single-chain-campaign.sh status [DIR]    # each run's step against its length
-#   examples/paper/single-chain-campaign.sh analyze [DIR]   # report.json, tables/, plots/ of DIR
+#   examples/paper/single-chain-campaign.sh analyze [DIR]   # report.json, tables/, plots/ of the finished runs (PARTIAL=1: all)
 #   examples/paper/single-chain-campaign.sh quick [DIR]     # a tiny campaign end to end (CI)
 #
 # DIR (default examples/paper/campaign) holds plan.txt, one line a run:
@@ -141,6 +141,10 @@ analyze() {
         local out=$dir/analysis/$g traces=()
         while read -r name n seed l total every group; do
             [ "${group:-main}" = "$g" ] || continue
+            # Only the runs that reached their length, unless PARTIAL=1: a run
+            # stopped part-way is shorter than its relaxation times ask for.
+            read -r ck step <<< "$(latest "$name")"
+            if [ "${PARTIAL:-0}" != 1 ] && [ "$step" -lt "$total" ]; then continue; fi
             # With the unfinished traces of killed segments (.part): they hold
             # states up to the checkpoint the next segment resumed from.
             for f in "$dir/runs/$name"/seg-*.mcap "$dir/runs/$name"/seg-*.mcap.part*; do

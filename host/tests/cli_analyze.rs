@@ -460,6 +460,13 @@ fn a_resumed_run_is_joined_to_the_run_it_continues() {
     for key in ["rg2", "re2", "c_g", "msd", "bonds"] {
         assert_eq!(tj[0]["chain"][key], tf[0]["chain"][key], "{key}");
     }
+    // Its tables are named after the run's folder and first segment, so that the
+    // segments of several runs (each a `seg-0.mcap`, ...) do not overwrite them.
+    let (a, b) = (d.path().join("a.mcap"), d.path().join("b.mcap"));
+    let (a, b) = (a.to_str().unwrap(), b.to_str().unwrap());
+    ok(d.path(), &["analyze", a, b, "--skip", "0", "--csv", "t"]);
+    let folder = d.path().file_name().unwrap().to_string_lossy().to_string();
+    assert!(d.path().join(format!("t/{folder}-a-cg.csv")).exists());
     // Another seed is another run: kept apart.
     framed_run(d.path(), "160", "s.mcap", &["--seed", "9"]);
     let two = json(

@@ -187,10 +187,21 @@ fn flow_summary(s: &mut String, f: &FlowResult) {
     }
 }
 
+/// The name a trace's files start with: its file stem; for segments joined into
+/// one run (`a + b + ...`), the first segment's, after its folder's name (the
+/// segments of several runs often share file names, e.g. `run/seg-0.mcap`).
 fn stem(t: &TraceResult) -> String {
-    Path::new(&t.path)
-        .file_stem()
-        .map_or("trace".to_string(), |s| s.to_string_lossy().to_string())
+    let first = t.path.split(" + ").next().unwrap_or(&t.path);
+    let first = first.split(".mcap").next().unwrap_or(first);
+    let p = Path::new(first);
+    let name = p
+        .file_name()
+        .map_or("trace".to_string(), |s| s.to_string_lossy().to_string());
+    let folder = p.parent().and_then(|d| d.file_name());
+    match folder {
+        Some(d) if t.path.contains(" + ") => format!("{}-{name}", d.to_string_lossy()),
+        _ => name,
+    }
 }
 
 fn write(dir: &Path, name: &str, text: &str) -> Result<()> {
