@@ -165,7 +165,8 @@ run) run_all ;;
 status) status ;;
 analyze) analyze ;;
 quick)
-    # Two lengths, two seeds, 3 segments each, one killed mid-segment and resumed.
+    # Two lengths, two seeds and a box run, 3 segments each (tests/ci/suite-analyze.sh
+    # then kills a segment and resumes it).
     mkdir -p "$dir"
     cat > "$dir/plan.txt" <<'PLAN'
 # name    N  seed  L  steps  observe  group
