@@ -4,6 +4,10 @@
 //! diffusion. Each formula is stated once, here; the tests, the analyses and the
 //! time-step limits call these.
 //!
+//! Walled channels ([`crate::Walls`]): plane Poiseuille flow driven by a constant
+//! body force `g` along x between no-slip walls at `lo` and `hi`, plane Couette flow
+//! between walls moving at `u_lo` and `u_hi`, and their start-up from rest.
+//!
 //! Reverse-Poiseuille flow: a body force `+g` along x on the lower half of a periodic
 //! box of height `L` (`0 <= y < L/2`) and `-g` on the upper half drives two opposite
 //! channel flows. Units are those of the simulation (lengths in `dx`, `rho` a mass
@@ -44,10 +48,107 @@ pub fn rpf_newtonian_vx(params: &Params, y: Real) -> Real {
     }
 }
 
+/// The steady plane Poiseuille profile between no-slip walls at `lo` and `hi`
+/// (`lo <= y <= hi`, `H = hi - lo`): `v_x = (rho g / 2 eta) (y - lo) (hi - y)`, with
+/// its peak `v_max = rho g H^2 / (8 eta)` at the centre.
+///
+/// ```
+/// let v = sdpd::analytic::channel_vx(1.0, 2.0, 1.0, 1.0, 5.0, 3.0);
+/// assert_eq!(v, 4.0); // rho g H^2 / (8 eta) with H = 4
+/// ```
+pub fn channel_vx(rho: Real, g: Real, eta: Real, lo: Real, hi: Real, y: Real) -> Real {
+    rho * g / (2.0 * eta) * (y - lo) * (hi - y)
+}
+
+/// The steady plane Couette profile between walls at `lo` and `hi` moving along x
+/// at `u_lo` and `u_hi`: `v_x = u_lo + (u_hi - u_lo) (y - lo) / (hi - lo)`.
+///
+/// ```
+/// assert_eq!(sdpd::analytic::couette_vx(-1.0, 1.0, 2.0, 6.0, 5.0), 0.5);
+/// ```
+pub fn couette_vx(u_lo: Real, u_hi: Real, lo: Real, hi: Real, y: Real) -> Real {
+    u_lo + (u_hi - u_lo) * (y - lo) / (hi - lo)
+}
+
+/// The start-up from rest at `t = 0` of the walled flow that a constant body force
+/// `g` along x and the wall velocities `u_lo`, `u_hi` drive (kinematic viscosity
+/// `nu = eta / rho`, `H = hi - lo`, `s = y - lo`): the steady [`channel_vx`] plus
+/// [`couette_vx`] minus their sine series, each mode decaying as
+/// `exp(-n^2 pi^2 nu t / H^2)`,
+///
+/// ```text
+/// v_x(y, t) = channel + couette
+///   - sum_{n odd}  4 rho g H^2 / (eta pi^3 n^3)  sin(n pi s/H) e^(-n^2 pi^2 nu t/H^2)
+///   - u_lo sum_n 2/(n pi) sin(n pi s/H) e^(...)                (1 - s/H of u_lo)
+///   + (u_hi - u_lo) sum_n 2 (-1)^n/(n pi) sin(n pi s/H) e^(...) (s/H of the jump)
+/// ```
+///
+/// summed over `terms` modes (`f64`: for tests and analyses). At `t = 0` the
+/// series cancel the steady profile inside the channel, up to the truncation.
+///
+/// ```
+/// use sdpd::analytic::channel_startup_vx as v;
+/// // At rest at t = 0, steady (rho g H^2 / 8 eta = 1/2) after many decay times.
+/// assert!(v(1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 2.0, 1.0, 0.0, 2000).abs() < 1e-3);
+/// assert!((v(1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 2.0, 1.0, 50.0, 50) - 0.5).abs() < 1e-12);
+/// ```
+#[allow(clippy::too_many_arguments)]
+pub fn channel_startup_vx(
+    rho: f64,
+    g: f64,
+    eta: f64,
+    u_lo: f64,
+    u_hi: f64,
+    lo: f64,
+    hi: f64,
+    y: f64,
+    t: f64,
+    terms: u32,
+) -> f64 {
+    let pi = core::f64::consts::PI;
+    let h = hi - lo;
+    let s = y - lo;
+    let nu = eta / rho;
+    let steady = rho * g / (2.0 * eta) * s * (hi - y) + u_lo + (u_hi - u_lo) * s / h;
+    let mut v = steady;
+    for n in 1..=terms {
+        let nf = n as f64;
+        let k = nf * pi / h;
+        let decay = math::exp_f64(-k * k * nu * t);
+        let sin = math::sin_f64(k * s);
+        let mut a = -2.0 * u_lo / (nf * pi);
+        let sign = if n % 2 == 0 { 1.0 } else { -1.0 };
+        a += (u_hi - u_lo) * 2.0 * sign / (nf * pi);
+        if n % 2 == 1 {
+            a -= 4.0 * rho * g * h * h / (eta * pi * pi * pi * nf * nf * nf);
+        }
+        v += a * sin * decay;
+    }
+    v
+}
+
+/// The steady profile of a walled scene at `y`: [`channel_vx`] for a constant
+/// body force's x component (`rho = rho0`) plus [`couette_vx`] of the wall
+/// velocities; zero without walls or with zero viscosity and a body force.
+pub fn walls_vx(params: &Params, y: Real) -> Real {
+    let c = params.config();
+    let Some(w) = c.walls else { return 0.0 };
+    let couette = couette_vx(w.u_lo, w.u_hi, w.lo, w.hi, y);
+    match c.body {
+        BodyForce::Constant(g) if c.eta > 0.0 => {
+            couette + channel_vx(c.eos.rho0, g.x, c.eta, w.lo, w.hi, y)
+        }
+        BodyForce::Constant(_) => 0.0,
+        _ => couette,
+    }
+}
+
 /// The peak speed of the flow a scene is driven to: `|v_x|` of the Newtonian
 /// reverse-Poiseuille profile at `y = Ly/4` ([`rpf_newtonian_vx`]), `rho0 |g| Ly^2 /
-/// (32 eta)`; zero without that body force. The time-step limits at the start add
-/// it to the thermal speeds ([`crate::Sim::start_limits`]).
+/// (32 eta)`, or in a walled scene a bound on the steady [`walls_vx`], the largest
+/// wall speed plus the Poiseuille peak `rho0 |g_x| H^2 / (8 eta)`; zero without
+/// either. The time-step limits at the start add it to the thermal speeds
+/// ([`crate::Sim::start_limits`]).
 ///
 /// ```
 /// use sdpd::{BodyForce, Config, Params};
@@ -58,7 +159,23 @@ pub fn rpf_newtonian_vx(params: &Params, y: Real) -> Real {
 /// assert_eq!(sdpd::analytic::flow_speed(&p), 0.5 * 144.0 / (32.0 * 4.0));
 /// ```
 pub fn flow_speed(params: &Params) -> Real {
-    let ly = params.config().box_len[1];
+    let c = params.config();
+    if let Some(w) = c.walls {
+        let walls = math::max(math::abs(w.u_lo), math::abs(w.u_hi));
+        let poiseuille = match c.body {
+            BodyForce::Constant(g) if c.eta > 0.0 => math::abs(channel_vx(
+                c.eos.rho0,
+                g.x,
+                c.eta,
+                w.lo,
+                w.hi,
+                0.5 * (w.lo + w.hi),
+            )),
+            _ => 0.0,
+        };
+        return walls + poiseuille;
+    }
+    let ly = c.box_len[1];
     math::abs(rpf_newtonian_vx(params, 0.25 * ly))
 }
 

@@ -149,6 +149,13 @@ pub enum BuildError {
         /// FENE `R0`.
         r0: f64,
     },
+    /// A particle or bond breaks the walls' rules ([`crate::Walls`]).
+    Wall {
+        /// Particle id.
+        id: u32,
+        /// The rule broken, and what is allowed.
+        rule: &'static str,
+    },
     /// The initial force evaluation failed.
     Step(StepError),
 }
@@ -180,6 +187,7 @@ impl fmt::Display for BuildError {
                 f,
                 "bond {bond} starts at length {length}, at or beyond R0 = {r0}: allowed length < R0"
             ),
+            BuildError::Wall { id, rule } => write!(f, "particle {id}: {rule}"),
             BuildError::Step(e) => e.fmt(f),
         }
     }

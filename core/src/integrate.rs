@@ -122,6 +122,9 @@ impl Sim<'_> {
                     Ok::<(), core::convert::Infallible>(())
                 });
                 self.st.counts.step = next;
+                if let Some(w) = cfg.walls {
+                    self.run.reflections += self.reflect(&w);
+                }
                 Ok(())
             }
             Err(e) => {
@@ -130,6 +133,46 @@ impl Sim<'_> {
                 Err(e)
             }
         }
+    }
+
+    /// The safety net of the walls: reflect every fluid particle that passed the
+    /// first row of wall particles, half a lattice spacing beyond a wall surface
+    /// (`lo - dx/2`, `hi + dx/2`; fluid particles fluctuate across the surface
+    /// itself), back into the fluid (`y -> 2 y_net - y`, `v_y -> -v_y`), and return
+    /// how many were. Only positions and velocities change: the forces kept are
+    /// those computed where the particle had gone, as a proper scene, which never
+    /// uses the net, needs no better.
+    fn reflect(&mut self, w: &crate::Walls) -> u64 {
+        let n = self.len();
+        let half = 0.5 * self.run.params.config().dx;
+        let (lo, hi) = (w.lo - half, w.hi + half);
+        let (pos, vel, kind) = (
+            &mut self.st.pos[..n],
+            &mut self.st.vel[..n],
+            &self.st.kind[..n],
+        );
+        let mut count = 0;
+        for ((p, v), &k) in pos.iter_mut().zip(vel.iter_mut()).zip(kind) {
+            if k == w.kind || (p.y >= lo && p.y < hi) {
+                continue;
+            }
+            // A step moves a particle by far less than a wall's thickness, so below
+            // the bottom net means through it, at or above the top net through that
+            // one. A reflection that still misses the fluid (a jump across the
+            // channel) lands in its middle.
+            let mut y = if p.y < lo {
+                2.0 * lo - p.y
+            } else {
+                2.0 * hi - p.y
+            };
+            if !(y >= lo && y < hi) {
+                y = 0.5 * (w.lo + w.hi);
+            }
+            p.y = y;
+            v.y = -v.y;
+            count += 1;
+        }
+        count
     }
 
     /// Advance `steps` steps, stopping at the first failure.

@@ -87,6 +87,27 @@ pub fn pow_f64(x: f64, y: f64) -> f64 {
     }
 }
 
+/// `e^x` in `f64` whatever the build's precision (libm's on every target), for
+/// analytic answers that never feed a trajectory.
+///
+/// ```
+/// assert_eq!(sdpd::math::exp_f64(0.0), 1.0);
+/// ```
+#[inline(always)]
+pub fn exp_f64(x: f64) -> f64 {
+    libm::exp(x)
+}
+
+/// `sin x` in `f64` (libm's on every target), for analytic answers.
+///
+/// ```
+/// assert_eq!(sdpd::math::sin_f64(0.0), 0.0);
+/// ```
+#[inline(always)]
+pub fn sin_f64(x: f64) -> f64 {
+    libm::sin(x)
+}
+
 /// Largest integer value not greater than `x`.
 #[inline(always)]
 pub fn floor(x: Real) -> Real {

@@ -25,6 +25,31 @@ pub enum BodyForce {
     },
 }
 
+/// Planar walls normal to y (x and z stay periodic): the particles of kind `kind`
+/// are frozen wall particles. They feel no force (their `1/m` is zero), keep their
+/// velocity and move with it; the fluid lies between the wall surfaces `lo <= y <
+/// hi`, the bottom wall below `lo`, the top wall at and above `hi` (the two walls
+/// touch across the periodic boundary of y). Fluid-wall pairs take the pressure,
+/// friction and noise of any pair, with the wall particle's velocity; the wall
+/// particles' summation densities include their neighbours, fluid and wall alike.
+/// Fluid particles start between the surfaces and fluctuate across them; one that
+/// passes the first row of wall particles (`lo - dx/2` or `hi + dx/2`) in a step is
+/// reflected back (`v_y -> -v_y`) and counted ([`crate::Sim::wall_reflections`]):
+/// a safety net a proper scene never uses.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Walls {
+    /// Kind of the wall particles, below [`Config::kinds`].
+    pub kind: u8,
+    /// The bottom wall's surface (`y`), at least one support above 0.
+    pub lo: Real,
+    /// The top wall's surface (`y`), at least one support below `Ly`.
+    pub hi: Real,
+    /// Velocity of the bottom wall along x (Couette flows).
+    pub u_lo: Real,
+    /// Velocity of the top wall along x.
+    pub u_hi: Real,
+}
+
 /// Everything that defines the model, as plain data. Validate with [`Params::new`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Config {
@@ -62,6 +87,8 @@ pub struct Config {
     pub lambda: Real,
     /// Seed of every random stream.
     pub seed: u64,
+    /// Planar walls, or none (a fully periodic box).
+    pub walls: Option<Walls>,
 }
 
 /// Validated parameters with derived constants.
@@ -91,6 +118,32 @@ fn positive(field: &'static str, v: Real) -> Result<(), ParamError> {
 
 fn non_negative(field: &'static str, v: Real) -> Result<(), ParamError> {
     check(v >= 0.0 && v.is_finite(), field, v, ">= 0 and finite")
+}
+
+/// The walls of `cfg` must be inside the box, each at least one support thick, and
+/// of a kind in use.
+fn check_walls(cfg: &Config, w: &Walls) -> Result<(), ParamError> {
+    let ly = cfg.box_len[1];
+    check(
+        w.kind < cfg.kinds,
+        "walls.kind",
+        w.kind as Real,
+        "a kind in use (below kinds)",
+    )?;
+    check(
+        w.lo.is_finite() && w.lo >= cfg.support,
+        "walls.lo",
+        w.lo,
+        "at least one support (the bottom wall's thickness) and finite",
+    )?;
+    check(
+        w.hi.is_finite() && w.hi > w.lo && ly - w.hi >= cfg.support,
+        "walls.hi",
+        w.hi,
+        "above walls.lo and at least one support below box.y",
+    )?;
+    check(w.u_lo.is_finite(), "walls.u_lo", w.u_lo, "finite")?;
+    check(w.u_hi.is_finite(), "walls.u_hi", w.u_hi, "finite")
 }
 
 const BOX_FIELDS: [&str; 3] = ["box.x", "box.y", "box.z"];
@@ -187,6 +240,10 @@ impl Params {
                 }
             }
             BodyForce::ReversePoiseuille { g } => check(g.is_finite(), "body.g", g, "finite")?,
+        }
+        if let Some(w) = cfg.walls {
+            check_walls(cfg, &w)?;
+            inv_mass[w.kind as usize] = 0.0;
         }
         let mut cfg = *cfg;
         if cfg.dim == 2 {

@@ -101,6 +101,7 @@ pub(crate) const fn reduced(dim: u8, n: [u32; 3], body: BodyForce, support: Real
         dt: 0.015,
         lambda: 0.5,
         seed: 1,
+        walls: None,
     }
 }
 
@@ -138,6 +139,7 @@ const fn table2(n: [u32; 3], body: BodyForce) -> Config {
         dt: 5.2e-6,
         lambda: 0.5,
         seed: 1,
+        walls: None,
     }
 }
 

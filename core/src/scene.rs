@@ -84,6 +84,16 @@ pub enum SceneError {
         /// Axis.
         axis: u8,
     },
+    /// A wall surface ([`crate::Walls`]) is not on a lattice plane (a multiple of dx).
+    WallOffLattice {
+        /// The surface's `y`.
+        y: f64,
+    },
+    /// A chain bead falls on a wall site.
+    ChainInWall {
+        /// The chain.
+        chain: u32,
+    },
     /// Storage too small.
     Capacity {
         /// What ran out: "particles", "bonds" or "chains".
@@ -108,6 +118,15 @@ impl fmt::Display for SceneError {
                 f,
                 "lattice sites times dx differ from box.{} of the parameters",
                 ["x", "y", "z"][axis as usize % 3]
+            ),
+            SceneError::WallOffLattice { y } => write!(
+                f,
+                "a wall surface at y = {y} is not on a lattice plane: allowed walls.lo and \
+                 walls.hi a whole number of dx"
+            ),
+            SceneError::ChainInWall { chain } => write!(
+                f,
+                "chain {chain} has beads on wall sites: allowed chains within the fluid"
             ),
             SceneError::Capacity { what, capacity } => {
                 write!(f, "storage holds {capacity} {what}, too few for the scene")
@@ -250,39 +269,69 @@ impl Lattice {
                 return Err(SceneError::BoxMismatch { axis: a as u8 });
             }
         }
+        if let Some(w) = cfg.walls {
+            for y in [w.lo, w.hi] {
+                let planes = y / self.dx;
+                if math::abs(planes - math::round(planes)) > 1e-6 * planes {
+                    return Err(SceneError::WallOffLattice { y: y as f64 });
+                }
+            }
+        }
         let seed = cfg.seed;
         let cap = b.capacity();
-        let chain_of = |k: u64| -> bool {
+        // The wall a site belongs to, by its centre: its velocity along x.
+        let wall_of = |site: [u32; 3]| -> Option<Real> {
+            let w = cfg.walls?;
+            let y = (site[1] as Real + 0.5) * self.dx;
+            if y < w.lo {
+                Some(w.u_lo)
+            } else if y >= w.hi {
+                Some(w.u_hi)
+            } else {
+                None
+            }
+        };
+        // The chain a site's bead belongs to, if any.
+        let chain_of = |k: u64| -> Option<u32> {
             if self.chains == 0 {
-                return false;
+                return None;
             }
             let c = match self.placement {
                 Placement::Packed => k / self.beads as u64,
                 Placement::Spread => k / (self.sites() / self.chains as u64),
             };
             if c >= self.chains as u64 {
-                return false;
+                return None;
             }
             let s = self.chain_start(c as u32);
-            k >= s && k < s + self.beads as u64
+            (k >= s && k < s + self.beads as u64).then_some(c as u32)
         };
         let three_d = cfg.dim == 3;
         for k in 0..self.sites() {
             let site = self.site(k);
             let id = k as u32;
+            let wall = wall_of(site);
+            // Wall particles sit on the lattice without jitter and move with their wall.
+            let jitter = if wall.is_some() { 0.0 } else { self.jitter };
             let mut j = Stream::new(seed, TAG_JITTER, 0, id, 0, NormalMethod::Uniform);
             let mut pos = Vec3::zeros();
             for a in 0..cfg.dim as usize {
                 let u = j.uniform();
-                pos[a] = (site[a] as Real + 0.5 + self.jitter * (2.0 * u - 1.0)) * self.dx;
+                pos[a] = (site[a] as Real + 0.5 + jitter * (2.0 * u - 1.0)) * self.dx;
             }
-            let kind = if chain_of(k) {
-                self.bead_kind
-            } else {
-                self.solvent_kind
+            let bead = chain_of(k);
+            if let (Some(chain), Some(_)) = (bead, wall) {
+                return Err(SceneError::ChainInWall { chain });
+            }
+            let kind = match (wall, cfg.walls) {
+                (Some(_), Some(w)) => w.kind,
+                _ if bead.is_some() => self.bead_kind,
+                _ => self.solvent_kind,
             };
             let mut vel = Vec3::zeros();
-            if kt > 0.0 {
+            if let Some(u) = wall {
+                vel.x = u;
+            } else if kt > 0.0 {
                 let m = cfg.masses[kind as usize % cfg.masses.len()];
                 let mut g = Stream::new(seed, TAG_MAXWELL, 0, id, 0, NormalMethod::Ziggurat);
                 vel = g.normal_vec(if three_d { 3 } else { 2 }) * math::sqrt(kt / m);

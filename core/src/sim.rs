@@ -167,20 +167,28 @@ impl<'a> Builder<'a> {
         &self.s.st.kind[..self.n]
     }
 
-    /// Remove the mean momentum: `v_i -= P / M`.
+    /// Remove the mean momentum of the fluid (every particle but the walls'):
+    /// `v_i -= P / M`.
     pub fn zero_momentum(&mut self) {
-        let masses = self.params.config().masses;
+        let cfg = self.params.config();
+        let (masses, wall) = (cfg.masses, cfg.walls.map(|w| w.kind));
         let mut p = Vec3::zeros();
         let mut m = 0.0;
         for i in 0..self.n {
-            let mi = masses[(self.s.st.kind[i] as usize) % masses.len()];
-            p += self.s.st.vel[i] * mi;
-            m += mi;
+            let k = self.s.st.kind[i];
+            if Some(k) != wall {
+                let mi = masses[(k as usize) % masses.len()];
+                p += self.s.st.vel[i] * mi;
+                m += mi;
+            }
         }
         if m > 0.0 {
             let u = p / m;
-            for v in &mut self.s.st.vel[..self.n] {
-                *v -= u;
+            let (vel, kind) = (&mut self.s.st.vel[..self.n], &self.s.st.kind[..self.n]);
+            for (v, &k) in vel.iter_mut().zip(kind) {
+                if Some(k) != wall {
+                    *v -= u;
+                }
             }
         }
     }
@@ -235,6 +243,9 @@ impl<'a> Builder<'a> {
                 }
             }
         }
+        if let Some(w) = cfg.walls {
+            check_walls(&w, &s.id[..n], &s.kind[..n], &s.pos[..n], &s.vel[..n])?;
+        }
         let ids = &s.id[..n];
         let index = |id: u32| ids.binary_search(&id).ok();
         for k in 0..self.nb {
@@ -244,7 +255,14 @@ impl<'a> Builder<'a> {
             if a == c {
                 return Err(BuildError::BadBond { bond: k, id: b.b });
             }
-            let r = min_image(s.pos[a] - s.pos[c], &cfg.box_len).norm();
+            let d = s.pos[a] - s.pos[c];
+            let r = min_image(d, &cfg.box_len).norm();
+            if cfg.walls.is_some() && math::abs(d.y) > 0.5 * cfg.box_len[1] {
+                return Err(BuildError::Wall {
+                    id: s.id[a],
+                    rule: "a bond crosses a wall: allowed only bonds within the fluid",
+                });
+            }
             if r >= cfg.fene.r0 {
                 return Err(BuildError::BondTooLong {
                     bond: k,
@@ -282,6 +300,7 @@ impl<'a> Builder<'a> {
             params: self.params,
             grid: self.grid,
             since: None,
+            reflections: 0,
         });
         let run = &mut run[0];
         let mut sim = Sim { run, st, sc };
@@ -325,6 +344,34 @@ impl<'a> Builder<'a> {
             }
         }
     }
+}
+
+/// Check the particles against the walls: fluid particles between the wall surfaces,
+/// wall particles in a wall moving with it.
+fn check_walls(
+    w: &crate::Walls,
+    id: &[u32],
+    kind: &[u8],
+    pos: &[Vec3],
+    vel: &[Vec3],
+) -> Result<(), BuildError> {
+    for i in 0..id.len() {
+        let y = pos[i].y;
+        let inside = y >= w.lo && y < w.hi;
+        let rule = if kind[i] != w.kind {
+            (!inside).then_some("a fluid particle inside a wall: allowed walls.lo <= y < walls.hi")
+        } else if inside {
+            Some("a wall particle between the walls: allowed y < walls.lo or y >= walls.hi")
+        } else {
+            let u = if y < w.lo { w.u_lo } else { w.u_hi };
+            (vel[i] != Vec3::new(u, 0.0, 0.0))
+                .then_some("a wall particle not moving with its wall: allowed velocity (u, 0, 0) of walls.u_lo or walls.u_hi")
+        };
+        if let Some(rule) = rule {
+            return Err(BuildError::Wall { id: id[i], rule });
+        }
+    }
+    Ok(())
 }
 
 impl<S: Storage> StoreInner<S> {
@@ -425,6 +472,12 @@ impl<'a> Sim<'a> {
     /// The parameters.
     pub fn params(&self) -> &Params {
         &self.run.params
+    }
+
+    /// How many times a fluid particle was reflected at a wall since the simulation
+    /// was built ([`crate::Walls`]); 0 without walls.
+    pub fn wall_reflections(&self) -> u64 {
+        self.run.reflections
     }
 
     /// Replace the parameters of a running simulation (temperature, viscosity, body

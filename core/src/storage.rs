@@ -185,6 +185,9 @@ pub(crate) struct Run {
     /// The step and time of the last change of `dt`, if `dt` changed since the
     /// simulation was built (time is then `t0 + (step - s0) dt`, else `step dt`).
     pub since: Option<(u64, Real)>,
+    /// Fluid particles reflected at a wall since the simulation was built
+    /// ([`crate::Sim::wall_reflections`]).
+    pub reflections: u64,
 }
 
 /// Storage for one simulation over the backing `S`: the [`State`], the

@@ -692,6 +692,7 @@ fn validate(f: File, src: &Source) -> Result<Spec> {
         dt,
         lambda,
         seed: f.seed,
+        walls: None,
     };
     let spec = Spec {
         name: f.name,

@@ -24,11 +24,10 @@
 //! and on the fastest slab; the residual (about 1%) is the smoothing of the cusps at
 //! `y = 0` and `L/2` over a kernel radius, which shrinks with `h/L`.
 
-use sdpd::kernel::Kernel;
 use sdpd::noise::NoiseVariant;
 use sdpd::observe::{self, Slab};
 use sdpd::{BodyForce, Config, Real};
-use sdpd_tests::{lattice_sim, reduced_2d, solvent};
+use sdpd_tests::{lattice_sim, lattice_viscosity, reduced_2d, solvent};
 
 fn check(dim: u8, noise: NoiseVariant, ly: u32) {
     let l = ly as Real;
@@ -76,33 +75,6 @@ fn check(dim: u8, noise: NoiseVariant, ly: u32) {
         (peak / want_peak - 1.0).abs() < 0.015,
         "{dim}D {noise:?}: peak {peak} vs {want_peak}"
     );
-}
-
-/// The lattice-sum effective viscosity of a friction form (see the module docs).
-fn lattice_viscosity(cfg: &Config, noise: NoiseVariant) -> Real {
-    let k = Kernel::new(cfg.kernel, cfg.support, cfg.dim);
-    let (dim, eta) = (cfg.dim as Real, cfg.eta);
-    let zr = if cfg.dim == 3 { -3..=3 } else { 0..=0 };
-    let (mut d, mut s_y, mut s_xy) = (0.0, 0.0, 0.0);
-    for x in -3i32..=3 {
-        for y in -3i32..=3 {
-            for z in zr.clone() {
-                let r2 = (x * x + y * y + z * z) as Real;
-                let r = r2.sqrt();
-                d += k.w(r);
-                if r2 > 0.0 {
-                    let (x2, y2) = ((x * x) as Real, (y * y) as Real);
-                    s_y += k.f(r) * y2;
-                    s_xy += k.f(r) * x2 * y2 / r2;
-                }
-            }
-        }
-    }
-    match noise {
-        NoiseVariant::Paper | NoiseVariant::Full => eta * s_y / d,
-        NoiseVariant::EspanolRevenga => eta * (dim + 2.0) / (dim + 3.0) * (s_y + s_xy) / d,
-        NoiseVariant::Central => (dim + 2.0) * eta * s_xy / d,
-    }
 }
 
 const FORMS: [NoiseVariant; 3] = [

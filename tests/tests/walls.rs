@@ -1,0 +1,424 @@
+//! Planar walls of frozen particles ([`sdpd::Walls`]): plane Poiseuille and Couette
+//! flows at kT = 0 against their analytic profiles (steady and start-up), the
+//! slip of the frozen-particle wall measured, the temperature at kT > 0 next to
+//! walls, the reflection safety net, and the build rules.
+//!
+//! Reduced units (`eta = 5`, `rho0 = 1`, `c = 10`, Lucy `h = 2.7`), lattice spacing 1:
+//! a channel of `H` fluid rows between walls of 3 rows each (3 >= h), 9 sites along x
+//! (and z in 3D). As in the reverse-Poiseuille tests (`flow.rs`), at kT = 0 the
+//! lattice stays intact and the flow sees the lattice-sum viscosity `eta_eff`
+//! ([`sdpd_tests::lattice_viscosity`]), within 1.5% of `eta` for the
+//! espanol-revenga friction used here.
+
+use sdpd::observe::{self, Slab};
+use sdpd::scene::Lattice;
+use sdpd::{BodyForce, BuildError, Config, Params, Particle, Real, Sim, Vec3, Walls};
+use sdpd_tests::{lattice_sim, lattice_viscosity, particle_sim, reduced_2d};
+
+/// Wall rows on each side.
+const NW: u32 = 3;
+
+/// A channel of `h` fluid rows between two walls of `NW` rows moving at `u_lo`,
+/// `u_hi`, in `dim` dimensions.
+fn channel(mut cfg: Config, h: u32, u: [Real; 2]) -> (Config, Lattice) {
+    let ny = h + 2 * NW;
+    let n = if cfg.dim == 2 { [9, ny, 1] } else { [9, ny, 9] };
+    let lattice = Lattice::solvent(n, 1.0, 0.0);
+    cfg.box_len = lattice.box_len();
+    cfg.kinds = 2;
+    cfg.walls = Some(Walls {
+        kind: 1,
+        lo: NW as Real,
+        hi: (NW + h) as Real,
+        u_lo: u[0],
+        u_hi: u[1],
+    });
+    (cfg, lattice)
+}
+
+/// The mean `v_x` of each fluid row (one slab per lattice row).
+fn fluid_profile(sim: &Sim<'_>, h: u32) -> Vec<Slab> {
+    let ny = (h + 2 * NW) as usize;
+    let mut slabs = vec![Slab::default(); ny];
+    observe::profile(sim, &mut slabs);
+    slabs[NW as usize..(NW + h) as usize].to_vec()
+}
+
+/// Least-squares fit of `v = a + b y + c y^2`.
+fn fit_quadratic(s: &[Slab]) -> [f64; 3] {
+    let mut m = [[0.0f64; 4]; 3];
+    for p in s {
+        let (y, v) = (p.y as f64, p.vx as f64);
+        let row = [1.0, y, y * y];
+        for i in 0..3 {
+            for j in 0..3 {
+                m[i][j] += row[i] * row[j];
+            }
+            m[i][3] += row[i] * v;
+        }
+    }
+    // Gauss-Jordan on the 3x3 normal equations.
+    for c in 0..3 {
+        let p = m[c][c];
+        for j in 0..4 {
+            m[c][j] /= p;
+        }
+        for r in 0..3 {
+            if r != c {
+                let f = m[r][c];
+                for j in 0..4 {
+                    m[r][j] -= f * m[c][j];
+                }
+            }
+        }
+    }
+    [m[0][3], m[1][3], m[2][3]]
+}
+
+/// Poiseuille between walls at kT = 0: run `t_end` (in decay times `tau =
+/// H^2/(pi^2 nu)`) from rest, returning the configuration, `eta_eff` and the
+/// fluid rows.
+fn poiseuille(dim: u8, h: u32, t_end: Real) -> (Config, Real, Vec<Slab>) {
+    let base = if dim == 2 {
+        reduced_2d([9.0, 9.0])
+    } else {
+        Config::reduced(9)
+    };
+    let (mut cfg, lattice) = channel(base, h, [0.0, 0.0]);
+    cfg.kt = 0.0;
+    cfg.dt = 0.01;
+    let hh = h as Real;
+    // v_max = rho g H^2 / (8 eta) = 0.2 (Mach 0.02).
+    let g = 0.2 * 8.0 * cfg.eta / (cfg.eos.rho0 * hh * hh);
+    cfg.body = BodyForce::Constant(Vec3::new(g, 0.0, 0.0));
+    let eta_eff = lattice_viscosity(&cfg, cfg.noise);
+    let mut sim = lattice_sim(cfg, &lattice);
+    let tau = hh * hh * cfg.eos.rho0 / (std::f64::consts::PI as Real).powi(2) / eta_eff;
+    sim.run((t_end * tau / cfg.dt).round() as u64)
+        .expect("stable");
+    assert_eq!(sim.wall_reflections(), 0, "the safety net was used");
+    let rows = fluid_profile(&sim, h);
+    (cfg, eta_eff, rows)
+}
+
+#[test]
+fn poiseuille_between_walls_matches_the_analytic_profile_2d() {
+    let h = 20;
+    let (cfg, eta_eff, rows) = poiseuille(2, h, 8.0);
+    let w = cfg.walls.unwrap();
+    let g = match cfg.body {
+        BodyForce::Constant(g) => g.x,
+        _ => unreachable!(),
+    };
+    let [a, b, c] = fit_quadratic(&rows);
+    // The fitted parabola's zeros are the planes where the fluid's velocity
+    // extrapolates to the wall's: the slip length is how far beyond the surface.
+    let disc = (b * b - 4.0 * a * c).sqrt();
+    let (z0, z1) = ((-b + disc) / (2.0 * c), (-b - disc) / (2.0 * c));
+    let (z0, z1) = (z0.min(z1), z0.max(z1));
+    let slip = 0.5 * ((w.lo as f64 - z0) + (z1 - w.hi as f64));
+    let vmax = cfg.eos.rho0 * g * (h * h) as Real / (8.0 * eta_eff);
+    let peak = rows.iter().map(|s| s.vx).fold(0.0, Real::max);
+    let mut worst: Real = 0.0;
+    for s in &rows {
+        let want = sdpd::analytic::channel_vx(cfg.eos.rho0, g, eta_eff, w.lo, w.hi, s.y);
+        worst = worst.max((s.vx - want).abs() / vmax);
+    }
+    // The same parabola between the planes of zero velocity, z0 and z1.
+    let (lo, hi) = (z0 as Real, z1 as Real);
+    let mut worst_eff: Real = 0.0;
+    for s in &rows {
+        let want = sdpd::analytic::channel_vx(cfg.eos.rho0, g, eta_eff, lo, hi, s.y);
+        worst_eff = worst_eff.max((s.vx - want).abs() / vmax);
+    }
+    println!(
+        "2D Poiseuille H = {h}: zeros at {z0:.3}, {z1:.3} (walls {}, {}), slip {slip:.3} dx, \
+         peak {peak:.5} vs v_max {vmax:.5}, worst row {:.2}% of v_max (with the slip {:.2}%)",
+        w.lo,
+        w.hi,
+        100.0 * worst,
+        100.0 * worst_eff
+    );
+    // Measured: the no-slip planes lie 0.60 dx beyond the wall surfaces, close to
+    // the first row of wall particles (0.5 dx): the frozen-particle wall has a slip
+    // length of about half a lattice spacing, the same on both walls.
+    assert!(
+        (z0 + z1 - (w.lo + w.hi) as f64).abs() < 0.02,
+        "asymmetric: {z0}, {z1}"
+    );
+    assert!(slip > 0.45 && slip < 0.75, "slip length {slip} dx");
+    // With it, the profile is the Newtonian parabola with the lattice viscosity.
+    assert!(
+        worst_eff < 0.01,
+        "profile off by {:.2}% of v_max",
+        100.0 * worst_eff
+    );
+}
+
+#[test]
+fn poiseuille_start_up_follows_its_series() {
+    let h = 20;
+    let (cfg, eta_eff, rows) = poiseuille(2, h, 0.25);
+    let w = cfg.walls.unwrap();
+    let g = match cfg.body {
+        BodyForce::Constant(g) => g.x as f64,
+        _ => unreachable!(),
+    };
+    // At the measured no-slip planes (slip 0.6 dx, see above), a quarter of the
+    // slowest mode's decay time after the start from rest.
+    let (lo, hi) = (w.lo as f64 - 0.6, w.hi as f64 + 0.6);
+    let nu = eta_eff as f64 / cfg.eos.rho0 as f64;
+    let hh = hi - lo;
+    let tau = hh * hh / (std::f64::consts::PI.powi(2) * nu);
+    let steps = (0.25 * (h * h) as f64 * cfg.eos.rho0 as f64
+        / (std::f64::consts::PI.powi(2) * eta_eff as f64)
+        / cfg.dt as f64)
+        .round();
+    let t = steps * cfg.dt as f64;
+    let rho = cfg.eos.rho0 as f64;
+    let vmax = rho * g * hh * hh / (8.0 * eta_eff as f64);
+    let mut worst: f64 = 0.0;
+    for s in &rows {
+        let want = sdpd::analytic::channel_startup_vx(
+            rho,
+            g,
+            eta_eff as f64,
+            0.0,
+            0.0,
+            lo,
+            hi,
+            s.y as f64,
+            t,
+            200,
+        );
+        worst = worst.max((s.vx as f64 - want).abs() / vmax);
+    }
+    println!(
+        "start-up at t = {:.3} tau: centre {:.5}, worst row {:.2}% of v_max",
+        t / tau,
+        rows[h as usize / 2].vx,
+        100.0 * worst
+    );
+    assert!(
+        worst < 0.02,
+        "start-up off by {:.2}% of v_max",
+        100.0 * worst
+    );
+}
+
+#[test]
+fn couette_between_walls_is_linear_with_the_wall_velocities() {
+    let h = 16;
+    let (mut cfg, lattice) = channel(reduced_2d([9.0, 9.0]), h, [-0.1, 0.1]);
+    cfg.kt = 0.0;
+    cfg.dt = 0.01;
+    let eta_eff = lattice_viscosity(&cfg, cfg.noise);
+    let mut sim = lattice_sim(cfg, &lattice);
+    let tau = (h * h) as Real / (std::f64::consts::PI as Real).powi(2) / eta_eff;
+    sim.run((8.0 * tau / cfg.dt) as u64).expect("stable");
+    assert_eq!(sim.wall_reflections(), 0);
+    let rows = fluid_profile(&sim, h);
+    // Least-squares line; its values at the planes where it meets the walls'
+    // velocities give the slip.
+    let n = rows.len() as f64;
+    let (sy, sv) = rows
+        .iter()
+        .fold((0.0, 0.0), |(a, b), s| (a + s.y as f64, b + s.vx as f64));
+    let (my, mv) = (sy / n, sv / n);
+    let (sxy, sxx) = rows.iter().fold((0.0, 0.0), |(a, b), s| {
+        let dy = s.y as f64 - my;
+        (a + dy * (s.vx as f64 - mv), b + dy * dy)
+    });
+    let slope = sxy / sxx;
+    let (z0, z1) = (my + (-0.1 - mv) / slope, my + (0.1 - mv) / slope);
+    let w = cfg.walls.unwrap();
+    let slip = 0.5 * ((w.lo as f64 - z0) + (z1 - w.hi as f64));
+    let mut worst: f64 = 0.0;
+    for s in &rows {
+        let line = mv + slope * (s.y as f64 - my);
+        worst = worst.max((s.vx as f64 - line).abs() / 0.1);
+    }
+    println!(
+        "Couette H = {h}: velocity -0.1 at {z0:.3}, 0.1 at {z1:.3}, slip {slip:.3} dx, \
+         worst row off the line {:.3}% of u",
+        100.0 * worst
+    );
+    assert!(mv.abs() < 1e-4, "mean flow {mv}");
+    assert!(worst < 0.005, "not linear: {:.3}% of u", 100.0 * worst);
+    // The same slip as the Poiseuille flow's.
+    assert!(slip > 0.45 && slip < 0.75, "slip length {slip} dx");
+}
+
+#[test]
+fn fluid_next_to_walls_keeps_the_set_temperature_per_axis() {
+    // Resting walls and a moving pair (Couette): the fluid's peculiar temperature
+    // (velocities minus the steady profile) is kT on each axis.
+    for u in [[0.0, 0.0], [-0.1, 0.1]] {
+        let h = 12;
+        let (cfg, lattice) = channel(reduced_2d([9.0, 9.0]), h, u);
+        let p = Params::new(&cfg).unwrap();
+        let mut sim = lattice_sim(cfg, &lattice);
+        sim.run(1000).expect("stable");
+        let mut t = [Vec::new(), Vec::new()];
+        for _ in 0..200 {
+            sim.run(10).expect("stable");
+            let mut sum = [0.0f64; 2];
+            let mut count = 0;
+            for (i, (x, v)) in sim.positions().iter().zip(sim.velocities()).enumerate() {
+                if sim.kinds()[i] == 1 {
+                    continue;
+                }
+                let vx = v.x - sdpd::analytic::walls_vx(&p, x.y);
+                let m = sim.mass(i) as f64;
+                sum[0] += m * (vx as f64).powi(2);
+                sum[1] += m * (v.y as f64).powi(2);
+                count += 1;
+            }
+            for a in 0..2 {
+                t[a].push(sum[a] / count as f64);
+            }
+        }
+        for a in 0..2 {
+            let (m, e) = sdpd_tests::block_mean(&t[a], 10);
+            println!(
+                "walls moving at {u:?}: T_{} = {m:.4} +- {e:.4}",
+                ["x", "y"][a]
+            );
+            assert!((m - 1.0).abs() < 0.03 + 4.0 * e, "T_{a} = {m} +- {e}");
+        }
+        // Measured: SPH pairs repel weakly at short range (the Lucy kernel's `F r`
+        // vanishes at contact), so at kT = 1 a few fluid particles per thousand
+        // steps pass the first row of wall particles and are reflected: 46 in
+        // 3000 steps of 108 (1.4e-4 per particle and step) here, with no effect on
+        // the temperature. The net must stay that rare.
+        let rate = sim.wall_reflections() as f64 / (3000.0 * (9 * h) as f64);
+        println!(
+            "reflections {} ({rate:.1e} per particle and step)",
+            sim.wall_reflections()
+        );
+        assert!(
+            rate < 5e-4,
+            "the safety net is used {rate:.1e} per particle and step"
+        );
+    }
+}
+
+#[test]
+fn wall_particles_keep_their_velocity_and_move_with_it() {
+    let (cfg, lattice) = channel(reduced_2d([9.0, 9.0]), 8, [-0.1, 0.2]);
+    let mut sim = lattice_sim(cfg, &lattice);
+    let before: Vec<(Vec3, Vec3)> = sim
+        .positions()
+        .iter()
+        .zip(sim.velocities())
+        .map(|(p, v)| (*p, *v))
+        .collect();
+    let steps = 50;
+    sim.run(steps).expect("stable");
+    let lx = cfg.box_len[0];
+    for (i, (p0, v0)) in before.iter().enumerate() {
+        if sim.kinds()[i] != 1 {
+            continue;
+        }
+        let (p, v) = (sim.positions()[i], sim.velocities()[i]);
+        assert_eq!(v, *v0, "wall particle {i} changed velocity");
+        assert_eq!(p.y, p0.y, "wall particle {i} moved across");
+        let want = (p0.x + v0.x * cfg.dt * steps as Real).rem_euclid(lx);
+        assert!(
+            (p.x - want).abs() < 1e-4,
+            "wall particle {i} at {} not {want}",
+            p.x
+        );
+    }
+}
+
+#[test]
+fn a_fluid_particle_that_crosses_a_wall_is_reflected_and_counted() {
+    // One fluid particle just above the bottom wall surface, flying into it faster
+    // than the wall's pressure can stop it within one step.
+    let (mut cfg, lattice) = channel(reduced_2d([9.0, 9.0]), 4, [0.0, 0.0]);
+    cfg.kt = 0.0;
+    let w = cfg.walls.unwrap();
+    let mut ps = Vec::new();
+    for k in 0..lattice.sites() {
+        let s = lattice.site(k);
+        let y = s[1] as Real + 0.5;
+        if y < w.lo || y >= w.hi {
+            ps.push(Particle {
+                id: k as u32,
+                kind: 1,
+                pos: Vec3::new(s[0] as Real + 0.5, y, 0.0),
+                vel: Vec3::zeros(),
+            });
+        }
+    }
+    let speed = 80.0;
+    ps.push(Particle {
+        id: 10_000,
+        kind: 0,
+        pos: Vec3::new(4.0, w.lo + 0.05, 0.0),
+        vel: Vec3::new(0.0, -speed, 0.0),
+    });
+    let mut sim = particle_sim(&cfg, &ps, &[]).expect("valid");
+    sim.step().expect("stable");
+    let i = sim.len() - 1;
+    let (p, v) = (sim.positions()[i], sim.velocities()[i]);
+    println!("after one step: y = {}, v_y = {}", p.y, v.y);
+    assert_eq!(sim.wall_reflections(), 1);
+    assert!(p.y >= w.lo - 0.5 && p.y < w.hi + 0.5, "y = {}", p.y);
+    assert!(v.y > 0.0, "v_y = {}", v.y);
+}
+
+#[test]
+fn walls_are_checked_when_built() {
+    let (cfg, _) = channel(reduced_2d([9.0, 9.0]), 8, [0.0, 0.1]);
+    let w = cfg.walls.unwrap();
+    let fluid = |y: Real| Particle {
+        id: 1,
+        kind: 0,
+        pos: Vec3::new(1.0, y, 0.0),
+        vel: Vec3::zeros(),
+    };
+    let wall = |y: Real, u: Real| Particle {
+        id: 2,
+        kind: 1,
+        pos: Vec3::new(1.0, y, 0.0),
+        vel: Vec3::new(u, 0.0, 0.0),
+    };
+    let rule = |ps: &[Particle]| match particle_sim(&cfg, ps, &[]) {
+        Err(BuildError::Wall { rule, .. }) => rule,
+        other => panic!("built: {other:?}"),
+    };
+    assert!(rule(&[fluid(w.lo - 0.5)]).starts_with("a fluid particle inside a wall"));
+    assert!(rule(&[wall(w.lo + 0.5, 0.0)]).starts_with("a wall particle between"));
+    assert!(rule(&[wall(w.hi + 0.5, 0.0)]).starts_with("a wall particle not moving"));
+    assert!(particle_sim(&cfg, &[fluid(w.lo + 0.5), wall(w.hi + 0.5, 0.1)], &[]).is_ok());
+    // Parameters: a wall thinner than the support, a kind not in use.
+    let mut bad = cfg;
+    bad.walls = Some(Walls { lo: 2.0, ..w });
+    let e = Params::new(&bad).unwrap_err();
+    assert!(format!("{e}").contains("walls.lo"), "{e}");
+    bad.walls = Some(Walls { kind: 2, ..w });
+    assert!(format!("{}", Params::new(&bad).unwrap_err()).contains("walls.kind"));
+    // A scene whose chain falls on wall rows.
+    let l = Lattice {
+        chains: 1,
+        beads: 20,
+        placement: sdpd::scene::Placement::Packed,
+        bead_kind: 0,
+        ..Lattice::solvent([9, 14, 1], 1.0, 0.0)
+    };
+    let mut c = cfg;
+    c.box_len = l.box_len();
+    c.walls = Some(Walls {
+        lo: 3.0,
+        hi: 11.0,
+        ..w
+    });
+    let p = Params::new(&c).unwrap();
+    let store = sdpd_tests::leak(l.sizes(p.cells()));
+    match l.build(p, store.view(), 0.0) {
+        Err(sdpd::scene::SetupError::Scene(sdpd::scene::SceneError::ChainInWall { chain: 0 })) => {}
+        other => panic!("{other:?}"),
+    }
+}
