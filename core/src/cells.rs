@@ -38,6 +38,7 @@ pub struct CellGrid {
     n: [usize; 3],
     len: [Real; 3],
     inv_width: [Real; 3],
+    sheared: bool,
 }
 
 impl CellGrid {
@@ -61,7 +62,22 @@ impl CellGrid {
             n,
             len,
             inv_width,
+            sheared: false,
         }
+    }
+
+    /// The same grid with the y boundary sliding (Lees-Edwards) or not: a sliding
+    /// grid's pair scans ([`CellGrid::for_each_pair_in`]) leave out the pairs across
+    /// the y boundary, which [`CellGrid::for_each_crossing_pair`] visits. At least 4
+    /// cells must lie along x ([`crate::Params::new`] checks it).
+    pub fn with_shear(mut self, sheared: bool) -> Self {
+        self.sheared = sheared;
+        self
+    }
+
+    /// Whether the y boundary slides.
+    pub fn sheared(&self) -> bool {
+        self.sheared
     }
 
     /// Number of cells along each axis.
@@ -231,6 +247,10 @@ impl CellGrid {
             segs[0] = (c0, c1, [0.0; 3]);
             let mut count = 1;
             for o in stencil {
+                // Under shear, pairs across the y boundary are the crossing pass's.
+                if self.sheared && ((o[1] > 0 && iy + 1 == ny) || (o[1] < 0 && iy == 0)) {
+                    continue;
+                }
                 let (jx, sx) = wrap(ix, o[0], nx, self.len[0]);
                 let (jy, sy) = wrap(iy, o[1], ny, self.len[1]);
                 let (jz, sz) = wrap(iz, o[2], nz, self.len[2]);
@@ -319,6 +339,69 @@ impl CellGrid {
                                 let r2 = rij.norm_squared();
                                 if r2 < rc2 {
                                     f(pa, b, i, j, rij, r2);
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Visit every pair `(i, j)` within `cutoff` across the sliding y boundary of a
+    /// sheared grid once, as `f(a, b, i, j, r_ij, r^2)`: `i` in the top row of cells,
+    /// `j` in the bottom row seen in the image above the box (`r_ij = r_i - r_j -
+    /// (delta, Ly, 0)`, up to whole periods along x and z; its velocity is `v_j +
+    /// jump`). Pairs come in a fixed order: top cells in index order, the four image
+    /// cells along x that can reach each (from the lowest), the three along z, then
+    /// slots in bin order. Visits nothing on a grid that does not slide.
+    pub fn for_each_crossing_pair<F: FnMut(usize, usize, usize, usize, Vec3, Real)>(
+        &self,
+        pos: &[Vec3],
+        bins: Bins<'_>,
+        cutoff: Real,
+        sh: &Shearing,
+        mut f: F,
+    ) {
+        if !self.sheared {
+            return;
+        }
+        let Bins { order, start, .. } = bins;
+        let n = pos.len() as u32;
+        let nc = self.cells();
+        let rc2 = cutoff * cutoff;
+        let end = |c: usize| if c + 1 < nc { start[c + 1] } else { n } as usize;
+        let [nx, ny, nz] = self.n;
+        let width = self.len[0] / nx as Real;
+        // The image row is displaced by `s` cells along x.
+        let s = sh.offset / width;
+        let zs: &[i32] = if self.dim == 3 { &[-1, 0, 1] } else { &[0] };
+        for ix in 0..nx {
+            // Image cells k reach cell ix when ix - 2 - s < k < ix + 2 - s: four
+            // from the first (three when s is whole, the fourth then out of reach).
+            let k0 = math::floor(ix as Real - 1.0 - s) as i64;
+            for iz in 0..nz {
+                let c = (ix * ny + ny - 1) * nz + iz;
+                let (c0, c1) = (start[c] as usize, end(c));
+                if c0 == c1 {
+                    continue;
+                }
+                for k in k0..k0 + 4 {
+                    let jx = (k % nx as i64 + nx as i64) % nx as i64;
+                    let sx = sh.offset + (k - jx) as Real / nx as Real * self.len[0];
+                    for &oz in zs {
+                        let (jz, sz) = wrap(iz, oz, nz, self.len[2]);
+                        let d = (jx as usize * ny) * nz + jz;
+                        let shift = Vec3::new(sx, self.len[1], sz);
+                        for a in c0..c1 {
+                            let i = order[a] as usize;
+                            let pi = pos[i] - shift;
+                            for b in start[d] as usize..end(d) {
+                                let j = order[b] as usize;
+                                let rij = pi - pos[j];
+                                let r2 = rij.norm_squared();
+                                if r2 < rc2 {
+                                    f(a, b, i, j, rij, r2);
                                 }
                             }
                         }
@@ -478,6 +561,52 @@ fn wrap(i: usize, o: i32, n: usize, len: Real) -> (usize, Real) {
         ((j - n as i64) as usize, len)
     } else {
         (j as usize, 0.0)
+    }
+}
+
+/// The sliding images of Lees-Edwards shear at one instant: the image above the box
+/// is displaced by `offset` (in `[0, Lx)`) along x and moves at `jump` (`gamma_dot
+/// Ly`) along x; the image below by the opposite.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shearing {
+    /// Displacement along x of the image above, in `[0, Lx)`.
+    pub offset: Real,
+    /// Velocity along x of the image above relative to the box.
+    pub jump: Real,
+}
+
+impl Shearing {
+    /// The images at time `t` for shear rate `gamma_dot` in a box `len`:
+    /// `offset = gamma_dot Ly t` modulo `Lx`.
+    pub fn at(gamma_dot: Real, len: &[Real; 3], t: Real) -> Self {
+        let jump = gamma_dot * len[1];
+        Shearing {
+            offset: wrap_coord(jump * t, len[0]),
+            jump,
+        }
+    }
+
+    /// Minimum-image separation across the sliding boundary: `d = r_i - r_j` with
+    /// `|d_y| > Ly/2` means `j`'s image above (or below) is nearer, displaced along x
+    /// by the offset; then the usual minimum image along x and z.
+    #[inline]
+    pub fn min_image(&self, mut d: Vec3, len: &[Real; 3]) -> Vec3 {
+        let crossed = if d.y > 0.5 * len[1] {
+            d.y -= len[1];
+            d.x -= self.offset;
+            true
+        } else if d.y < -0.5 * len[1] {
+            d.y += len[1];
+            d.x += self.offset;
+            true
+        } else {
+            false
+        };
+        if crossed {
+            // The offset can take d_x beyond one period.
+            d.x -= len[0] * math::round(d.x / len[0]);
+        }
+        min_image(d, len)
     }
 }
 

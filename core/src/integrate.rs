@@ -40,6 +40,8 @@ impl Sim<'_> {
         let half_dt2 = 0.5 * dt * dt;
         let dim = cfg.dim as usize;
         let n = self.len();
+        let shear = self.shearing_at(next);
+        let ly = cfg.box_len[1];
         let (st, sc) = (&self.st, &mut self.sc);
         let (pos, vel, force, kind, id) = (&*st.pos, &*st.vel, &*st.force, &*st.kind, &*st.id);
         let out = (&mut sc.pos_next[..n], &mut sc.vel_next[..n]);
@@ -48,6 +50,7 @@ impl Sim<'_> {
                 let i = start + k;
                 let a = force[i] * inv_m[kind[i] as usize];
                 let mut x = pos[i] + vel[i] * dt + a * half_dt2;
+                let mut v = vel[i] + a * (lam * dt);
                 for ax in 0..dim {
                     if !x[ax].is_finite() {
                         return Err(StepError::NonFinite {
@@ -56,14 +59,25 @@ impl Sim<'_> {
                             quantity: Quantity::Position,
                         });
                     }
+                }
+                if let Some(sh) = shear {
+                    // Through the top: in again at the bottom as the image below
+                    // was, displaced by -offset and slower by the jump (and the
+                    // opposite through the bottom).
+                    let k = crossing(x.y, ly);
+                    x.x -= k * sh.offset;
+                    v.x -= k * sh.jump;
+                }
+                for ax in 0..dim {
                     x[ax] = wrap_coord(x[ax], cfg.box_len[ax]);
                 }
                 *xo = x;
-                *vo = vel[i] + a * (lam * dt);
+                *vo = v;
             }
             Ok(())
         })?;
-        let (input, mut w) = split(&self.st, &mut self.sc, Eval::Next);
+        let (mut input, mut w) = split(&self.st, &mut self.sc, Eval::Next);
+        input.shear = shear;
         let res = pairs::forces(
             &self.run.params,
             &self.run.grid,
@@ -78,11 +92,22 @@ impl Sim<'_> {
             let (st, sc) = (&self.st, &mut self.sc);
             let (vel, force, force_next) = (&*st.vel, &*st.force, &*sc.force_next);
             let (kind, id, slot) = (&*st.kind, &*st.id, &*sc.slot);
+            let (pos, pos_next) = (&*st.pos, &*sc.pos_next);
             runner.for_chunks(&mut sc.vel_next[..n], |start, vel_next| {
                 for (k, vo) in vel_next.iter_mut().enumerate() {
                     let i = start + k;
                     let h = 0.5 * dt * inv_m[kind[i] as usize];
-                    let v = vel[i] + (force[i] + force_next[slot[i] as usize]) * h;
+                    let mut v = vel[i] + (force[i] + force_next[slot[i] as usize]) * h;
+                    if let Some(sh) = shear {
+                        // The jump of a particle that crossed the sliding boundary
+                        // (a wrap moves it by more than half the box).
+                        let dy = pos_next[i].y - pos[i].y;
+                        if dy < -0.5 * ly {
+                            v.x -= sh.jump;
+                        } else if dy > 0.5 * ly {
+                            v.x += sh.jump;
+                        }
+                    }
                     let v2 = v.norm_squared();
                     if !v2.is_finite() {
                         return Err(StepError::NonFinite {
@@ -186,5 +211,16 @@ impl Sim<'_> {
             self.step_with(runner)?;
         }
         Ok(())
+    }
+}
+
+/// How many times an unwrapped `y` crossed the top of the box (`+1`, or more),
+/// the bottom (`-1`), or neither (`0`).
+#[inline(always)]
+fn crossing(y: crate::Real, ly: crate::Real) -> crate::Real {
+    if (0.0..ly).contains(&y) {
+        0.0
+    } else {
+        math::floor(y / ly)
     }
 }

@@ -102,7 +102,7 @@ pub type Vec3 = nalgebra::Vector3<Real>;
 
 pub use error::{BuildError, CapacityError, ParamError, Quantity, StepError};
 pub use exec::{PairPass, Runner, Serial};
-pub use params::{BodyForce, Config, Limits, MAX_KINDS, Params, Walls};
+pub use params::{BodyForce, Config, LeesEdwards, Limits, MAX_KINDS, Params, Walls};
 pub use sim::{Builder, Particle, Sim};
 #[cfg(feature = "alloc")]
 pub use storage::HeapStore;

@@ -18,7 +18,7 @@
 //! [`crate::noise`] divided by `dt`. In 2D the `espanol-revenga` coefficient
 //! `a = 8 eta/5` gives shear viscosity `eta` and bulk viscosity `2 eta/5`.
 
-use crate::cells::{Bins, CellGrid, NearMut, min_image};
+use crate::cells::{Bins, CellGrid, NearMut, Shearing, min_image};
 use crate::error::{Quantity, StepError};
 use crate::exec::{PairPass, Runner};
 use crate::fene::Bond;
@@ -67,6 +67,8 @@ pub(crate) struct Input<'s> {
     pub pos: &'s [Vec3],
     pub vel: &'s [Vec3],
     pub bonds: &'s [Bond],
+    /// The sliding images at the evaluation's time, under Lees-Edwards shear.
+    pub shear: Option<Shearing>,
 }
 
 /// The density pass: `W(r_ij)` of every pair within the support.
@@ -187,6 +189,16 @@ pub(crate) fn density<R: Runner>(
         bins: w.bin.bins(n),
     };
     runner.run(&pass, sums);
+    if let Some(sh) = st.shear {
+        // The pairs across the sliding boundary, after all others, in one order.
+        let k = p.kernel();
+        let bins = w.bin.bins(n);
+        grid.for_each_crossing_pair(st.pos, bins, k.support(), &sh, |a, b, _, _, _, r2| {
+            let v = k.w(math::sqrt(r2));
+            sums[a] += v;
+            sums[b] += v;
+        });
+    }
     let (order, slot) = (&*w.bin.order, &*w.bin.slot);
     gather(runner, sums, slot, &mut w.dens[..n]);
     let cfg = p.config();
@@ -264,6 +276,13 @@ pub(crate) fn forces<R: Runner>(
         step,
     };
     runner.run(&pass, &mut force[..n]);
+    if st.shear.is_some() {
+        // The pairs across the sliding boundary, after all others, in one order.
+        pair_forces_by::<true, _>(&pass, 0..0, |a, b, _, _, _, f| {
+            force[a] += *f;
+            force[b] -= *f;
+        });
+    }
     let (order, slot) = (&w.bin.order[..n], &w.bin.slot[..n]);
     if !st.bonds.is_empty() {
         bonds(p, st, force, slot, step)?;
@@ -330,7 +349,7 @@ impl PairPass for ForcePass<'_> {
         cells: I,
         mut emit: F,
     ) {
-        pair_forces_in(self, cells, |a, b, _, _, _, f| emit(a, b, *f));
+        pair_forces_by::<false, _>(self, cells, |a, b, _, _, _, f| emit(a, b, *f));
     }
 
     #[inline(always)]
@@ -346,6 +365,8 @@ impl PairPass for ForcePass<'_> {
 
 /// Visit every pair within the support with its total pair force on `i`
 /// (pressure, friction and noise) as `sink(i, j, r_ij, f_ij)`; `-f_ij` acts on `j`.
+/// Under shear, the pairs across the sliding boundary come last, `r_ij` to the
+/// image of `j`.
 pub(crate) fn pair_forces<S: FnMut(usize, usize, &Vec3, &Vec3)>(
     p: &Params,
     grid: &CellGrid,
@@ -361,27 +382,37 @@ pub(crate) fn pair_forces<S: FnMut(usize, usize, &Vec3, &Vec3)>(
         d,
         step,
     };
-    pair_forces_in(&pass, 0..grid.cells(), |_, _, i, j, r, f| sink(i, j, r, f))
+    let mut sink = |_: usize, _: usize, i: usize, j: usize, r: &Vec3, f: &Vec3| sink(i, j, r, f);
+    pair_forces_by::<false, _>(&pass, 0..grid.cells(), &mut sink);
+    if st.shear.is_some() {
+        pair_forces_by::<true, _>(&pass, 0..0, &mut sink);
+    }
 }
 
-/// [`pair_forces`] for the pairs of `pass` whose first cell is one of `cells`, as
-/// `sink(a, b, i, j, r_ij, f_ij)` with the slots `a`, `b` of `i`, `j`.
+/// [`pair_forces`] for the pairs of `pass` whose first cell is one of `cells`
+/// (`CROSS = false`), or for the pairs across the sliding boundary (`CROSS`,
+/// `cells` unused), as `sink(a, b, i, j, r_ij, f_ij)` with the slots `a`, `b` of
+/// `i`, `j`.
 #[inline(always)]
-fn pair_forces_in<S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3)>(
+fn pair_forces_by<const CROSS: bool, S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3)>(
     pass: &ForcePass<'_>,
     cells: impl Iterator<Item = usize>,
     sink: S,
 ) {
     if pass.p.config().dim == 3 {
-        pairs_by::<true, S>(pass, cells, sink)
+        pairs_by::<true, CROSS, S>(pass, cells, sink)
     } else {
-        pairs_by::<false, S>(pass, cells, sink)
+        pairs_by::<false, CROSS, S>(pass, cells, sink)
     }
 }
 
 /// [`pairs`] for the friction form and noise of the pass, in 3D or 2D (`D3`).
 #[inline(always)]
-fn pairs_by<const D3: bool, S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3)>(
+fn pairs_by<
+    const D3: bool,
+    const CROSS: bool,
+    S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3),
+>(
     pass: &ForcePass<'_>,
     c: impl Iterator<Item = usize>,
     sink: S,
@@ -389,23 +420,26 @@ fn pairs_by<const D3: bool, S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3)>(
     let noise = pass.p.config().kt > 0.0;
     match (pass.p.config().noise, noise) {
         (NoiseVariant::Paper | NoiseVariant::Full, false) => {
-            pairs::<MORRIS, false, D3, S>(pass, c, sink)
+            pairs::<MORRIS, false, D3, CROSS, S>(pass, c, sink)
         }
         (NoiseVariant::Paper | NoiseVariant::Full, true) => {
-            pairs::<MORRIS, true, D3, S>(pass, c, sink)
+            pairs::<MORRIS, true, D3, CROSS, S>(pass, c, sink)
         }
-        (NoiseVariant::EspanolRevenga, false) => pairs::<ER, false, D3, S>(pass, c, sink),
-        (NoiseVariant::EspanolRevenga, true) => pairs::<ER, true, D3, S>(pass, c, sink),
-        (NoiseVariant::Central, false) => pairs::<CENTRAL, false, D3, S>(pass, c, sink),
-        (NoiseVariant::Central, true) => pairs::<CENTRAL, true, D3, S>(pass, c, sink),
+        (NoiseVariant::EspanolRevenga, false) => pairs::<ER, false, D3, CROSS, S>(pass, c, sink),
+        (NoiseVariant::EspanolRevenga, true) => pairs::<ER, true, D3, CROSS, S>(pass, c, sink),
+        (NoiseVariant::Central, false) => pairs::<CENTRAL, false, D3, CROSS, S>(pass, c, sink),
+        (NoiseVariant::Central, true) => pairs::<CENTRAL, true, D3, CROSS, S>(pass, c, sink),
     }
 }
 
+/// The pair forces of the pass's pairs in `cells`, or (`CROSS`) across the sliding
+/// boundary, where `j` is seen as its image above the box, moving `jump` faster.
 #[inline(always)]
 fn pairs<
     const FRICTION: u8,
     const NOISE: bool,
     const D3: bool,
+    const CROSS: bool,
     S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3),
 >(
     pass: &ForcePass<'_>,
@@ -435,7 +469,12 @@ fn pairs<
     let normals = cfg.normals;
     let (pterm, inv_d) = (d.pterm, d.inv_d);
     let support = k.support();
-    grid.for_each_pair_in(cells, st.pos, d.bins, support, |sa, sb, i, j, rij, r2| {
+    let shear = st.shear.unwrap_or(Shearing {
+        offset: 0.0,
+        jump: 0.0,
+    });
+    let jump = Vec3::new(shear.jump, 0.0, 0.0);
+    let body = |sa, sb, i: usize, j: usize, rij: Vec3, r2| {
         let r = math::sqrt(r2);
         let (fk, sqrt_fk) = if NOISE {
             k.f_and_sqrt_f(r)
@@ -445,7 +484,11 @@ fn pairs<
         // 1/r^2 for the projections on e = r_ij/r: e (e.v) = r_ij (r_ij.v)/r^2
         // (no projection for coincident particles).
         let inv_r2 = if r2 > 0.0 { 1.0 / r2 } else { 0.0 };
-        let vij = st.vel[i] - st.vel[j];
+        let vij = if CROSS {
+            st.vel[i] - (st.vel[j] + jump)
+        } else {
+            st.vel[i] - st.vel[j]
+        };
         let mut fij = rij * ((pterm[sa] + pterm[sb]) * fk);
         // The friction coefficient is `gamma = c F`, `c` from the densities.
         let c = match FRICTION {
@@ -478,7 +521,12 @@ fn pairs<
             fij += x * math::negate_if(amp, b < a);
         }
         sink(sa, sb, i, j, &rij, &fij);
-    });
+    };
+    if CROSS {
+        grid.for_each_crossing_pair(st.pos, d.bins, support, &shear, body);
+    } else {
+        grid.for_each_pair_in(cells, st.pos, d.bins, support, body);
+    }
 }
 
 /// Add the bond forces to `force` (slot order, `slot` the slot of each particle).
@@ -507,7 +555,11 @@ pub(crate) fn bond_forces<S: FnMut(usize, usize, &Vec3, &Vec3)>(
     let len = p.config().box_len;
     for (k, b) in st.bonds.iter().enumerate() {
         let (a, c) = (b.a as usize, b.b as usize);
-        let r = min_image(st.pos[a] - st.pos[c], &len);
+        let d = st.pos[a] - st.pos[c];
+        let r = match st.shear {
+            Some(sh) => sh.min_image(d, &len),
+            None => min_image(d, &len),
+        };
         let r2 = r.norm_squared();
         match fene.force(&r, r2) {
             Some(f) => sink(a, c, &r, &f),

@@ -50,6 +50,18 @@ pub struct Walls {
     pub u_hi: Real,
 }
 
+/// Lees-Edwards shear: the periodic images above and below the box slide along x
+/// at `+-gamma_dot Ly`, so the steady flow is `v_x = gamma_dot (y - y0)` with no wall.
+/// The image above is displaced by `delta(t) = gamma_dot Ly t` (modulo `Lx`) and moves
+/// at `+gamma_dot Ly`; a particle leaving through the top re-enters at the bottom
+/// displaced by `-delta` with `v_x - gamma_dot Ly`, and pairs across the boundary see
+/// the image's position and velocity ([`crate::cells::Shearing`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LeesEdwards {
+    /// Shear rate `gamma_dot` (velocity along x, gradient along y).
+    pub gamma_dot: Real,
+}
+
 /// Everything that defines the model, as plain data. Validate with [`Params::new`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Config {
@@ -89,6 +101,8 @@ pub struct Config {
     pub seed: u64,
     /// Planar walls, or none (a fully periodic box).
     pub walls: Option<Walls>,
+    /// Lees-Edwards shear, or none.
+    pub shear: Option<LeesEdwards>,
 }
 
 /// Validated parameters with derived constants.
@@ -244,6 +258,28 @@ impl Params {
         if let Some(w) = cfg.walls {
             check_walls(cfg, &w)?;
             inv_mass[w.kind as usize] = 0.0;
+        }
+        if let Some(le) = cfg.shear {
+            check(
+                le.gamma_dot.is_finite(),
+                "shear.gamma_dot",
+                le.gamma_dot,
+                "finite",
+            )?;
+            check(
+                cfg.walls.is_none(),
+                "shear.gamma_dot",
+                le.gamma_dot,
+                "no shear in a scene with walls (drive it by the wall velocities)",
+            )?;
+            // The image row seen across the sliding boundary spans four cells along
+            // x, which must be distinct.
+            check(
+                math::floor(cfg.box_len[0] / cfg.support) >= 4.0,
+                "box.x",
+                cfg.box_len[0],
+                "at least 4 supports under Lees-Edwards shear",
+            )?;
         }
         let mut cfg = *cfg;
         if cfg.dim == 2 {

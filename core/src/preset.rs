@@ -102,6 +102,7 @@ pub(crate) const fn reduced(dim: u8, n: [u32; 3], body: BodyForce, support: Real
         lambda: 0.5,
         seed: 1,
         walls: None,
+        shear: None,
     }
 }
 
@@ -140,6 +141,7 @@ const fn table2(n: [u32; 3], body: BodyForce) -> Config {
         lambda: 0.5,
         seed: 1,
         walls: None,
+        shear: None,
     }
 }
 

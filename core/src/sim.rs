@@ -44,7 +44,7 @@ impl Params {
     /// The cell grid these parameters imply.
     pub fn grid(&self) -> CellGrid {
         let c = self.config();
-        CellGrid::new(c.dim, c.box_len, c.support)
+        CellGrid::new(c.dim, c.box_len, c.support).with_shear(c.shear.is_some())
     }
 
     /// Number of cells the storage must provide.
@@ -256,7 +256,15 @@ impl<'a> Builder<'a> {
                 return Err(BuildError::BadBond { bond: k, id: b.b });
             }
             let d = s.pos[a] - s.pos[c];
-            let r = min_image(d, &cfg.box_len).norm();
+            let r = match cfg.shear {
+                Some(le) => {
+                    let t = step as Real * cfg.dt;
+                    crate::cells::Shearing::at(le.gamma_dot, &cfg.box_len, t)
+                        .min_image(d, &cfg.box_len)
+                }
+                None => min_image(d, &cfg.box_len),
+            }
+            .norm();
             if cfg.walls.is_some() && math::abs(d.y) > 0.5 * cfg.box_len[1] {
                 return Err(BuildError::Wall {
                     id: s.id[a],
@@ -398,7 +406,9 @@ pub struct Sim<'a> {
 impl<'a> Sim<'a> {
     fn initial_forces(&mut self) -> Result<(), crate::StepError> {
         let step = self.st.counts.step;
-        let (input, mut w) = split(&self.st, &mut self.sc, Eval::Current);
+        let shear = self.shearing_at(step);
+        let (mut input, mut w) = split(&self.st, &mut self.sc, Eval::Current);
+        input.shear = shear;
         pairs::forces(
             &self.run.params,
             &self.run.grid,
@@ -425,6 +435,25 @@ impl<'a> Sim<'a> {
             pos: &self.st.pos[..n],
             vel: &self.st.vel[..n],
             bonds: &self.st.bonds[..nb],
+            shear: self.shearing_at(self.step_count()),
+        }
+    }
+
+    /// The sliding images of Lees-Edwards shear at step `step` (at its time,
+    /// [`Sim::time_of`]); `None` without shear.
+    pub fn shearing_at(&self, step: u64) -> Option<crate::cells::Shearing> {
+        let c = self.run.params.config();
+        c.shear
+            .map(|le| crate::cells::Shearing::at(le.gamma_dot, &c.box_len, self.time_of(step)))
+    }
+
+    /// Minimum-image separation `r_i - r_j` of the current state, across the sliding
+    /// boundary under shear.
+    pub fn min_image(&self, d: Vec3) -> Vec3 {
+        let len = self.run.params.config().box_len;
+        match self.shearing_at(self.step_count()) {
+            Some(sh) => sh.min_image(d, &len),
+            None => min_image(d, &len),
         }
     }
 
@@ -458,7 +487,9 @@ impl<'a> Sim<'a> {
     /// Recompute densities (and the cell list) for the current positions.
     pub(crate) fn refresh_density(&mut self) -> Result<(), crate::StepError> {
         let step = self.st.counts.step;
-        let (input, mut w) = split(&self.st, &mut self.sc, Eval::Current);
+        let shear = self.shearing_at(step);
+        let (mut input, mut w) = split(&self.st, &mut self.sc, Eval::Current);
+        input.shear = shear;
         pairs::density(
             &self.run.params,
             &self.run.grid,
@@ -544,10 +575,15 @@ impl<'a> Sim<'a> {
     /// # }
     /// ```
     pub fn time(&self) -> Real {
+        self.time_of(self.step_count())
+    }
+
+    /// The time of step `step` at or after the last change of `dt` ([`Sim::time`]).
+    pub fn time_of(&self, step: u64) -> Real {
         let dt = self.run.params.config().dt;
         match self.run.since {
-            None => self.step_count() as Real * dt,
-            Some((s0, t0)) => t0 + (self.step_count() - s0) as Real * dt,
+            None => step as Real * dt,
+            Some((s0, t0)) => t0 + (step - s0) as Real * dt,
         }
     }
 
@@ -618,13 +654,13 @@ impl<'a> Sim<'a> {
 
     /// Longest bond length.
     pub fn max_bond_length(&self) -> Real {
-        let len = self.run.params.config().box_len;
         let pos = self.positions();
         let mut r2: Real = 0.0;
         for b in self.bonds() {
             r2 = math::max(
                 r2,
-                min_image(pos[b.a as usize] - pos[b.b as usize], &len).norm_squared(),
+                self.min_image(pos[b.a as usize] - pos[b.b as usize])
+                    .norm_squared(),
             );
         }
         math::sqrt(r2)

@@ -499,6 +499,7 @@ pub(crate) fn split<'s>(
         pos,
         vel,
         bonds: &st.bonds[..nb],
+        shear: None,
     };
     let w = Work {
         force: force_next,

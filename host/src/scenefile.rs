@@ -693,6 +693,7 @@ fn validate(f: File, src: &Source) -> Result<Spec> {
         lambda,
         seed: f.seed,
         walls: None,
+        shear: None,
     };
     let spec = Spec {
         name: f.name,
