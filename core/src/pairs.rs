@@ -243,6 +243,13 @@ pub(crate) fn density<R: Runner>(
     Ok(())
 }
 
+/// What a pair pass visits besides plain pairs, as a const parameter of the pair
+/// loop: nothing, the pairs across a sliding boundary, or pairs next to walls whose
+/// friction extrapolates the fluid's velocity into the wall ([`crate::Walls`]).
+const PLAIN: u8 = 0;
+const CROSS: u8 = 1;
+const WALLS: u8 = 2;
+
 /// Friction form, as a const parameter of the pair loop.
 const MORRIS: u8 = 0;
 const ER: u8 = 1;
@@ -278,7 +285,7 @@ pub(crate) fn forces<R: Runner>(
     runner.run(&pass, &mut force[..n]);
     if st.shear.is_some() {
         // The pairs across the sliding boundary, after all others, in one order.
-        pair_forces_by::<true, _>(&pass, 0..0, |a, b, _, _, _, f| {
+        pair_forces_by::<CROSS, _>(&pass, 0..0, |a, b, _, _, _, f| {
             force[a] += *f;
             force[b] -= *f;
         });
@@ -349,7 +356,11 @@ impl PairPass for ForcePass<'_> {
         cells: I,
         mut emit: F,
     ) {
-        pair_forces_by::<false, _>(self, cells, |a, b, _, _, _, f| emit(a, b, *f));
+        if self.p.extrapolates() {
+            pair_forces_by::<WALLS, _>(self, cells, |a, b, _, _, _, f| emit(a, b, *f));
+        } else {
+            pair_forces_by::<PLAIN, _>(self, cells, |a, b, _, _, _, f| emit(a, b, *f));
+        }
     }
 
     #[inline(always)]
@@ -383,36 +394,36 @@ pub(crate) fn pair_forces<S: FnMut(usize, usize, &Vec3, &Vec3)>(
         step,
     };
     let mut sink = |_: usize, _: usize, i: usize, j: usize, r: &Vec3, f: &Vec3| sink(i, j, r, f);
-    pair_forces_by::<false, _>(&pass, 0..grid.cells(), &mut sink);
+    if p.extrapolates() {
+        pair_forces_by::<WALLS, _>(&pass, 0..grid.cells(), &mut sink);
+    } else {
+        pair_forces_by::<PLAIN, _>(&pass, 0..grid.cells(), &mut sink);
+    }
     if st.shear.is_some() {
-        pair_forces_by::<true, _>(&pass, 0..0, &mut sink);
+        pair_forces_by::<CROSS, _>(&pass, 0..0, &mut sink);
     }
 }
 
 /// [`pair_forces`] for the pairs of `pass` whose first cell is one of `cells`
-/// (`CROSS = false`), or for the pairs across the sliding boundary (`CROSS`,
-/// `cells` unused), as `sink(a, b, i, j, r_ij, f_ij)` with the slots `a`, `b` of
+/// (`EDGE` = `PLAIN` or `WALLS`), or for the pairs across the sliding boundary
+/// (`CROSS`, `cells` unused), as `sink(a, b, i, j, r_ij, f_ij)` with the slots `a`, `b` of
 /// `i`, `j`.
 #[inline(always)]
-fn pair_forces_by<const CROSS: bool, S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3)>(
+fn pair_forces_by<const EDGE: u8, S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3)>(
     pass: &ForcePass<'_>,
     cells: impl Iterator<Item = usize>,
     sink: S,
 ) {
     if pass.p.config().dim == 3 {
-        pairs_by::<true, CROSS, S>(pass, cells, sink)
+        pairs_by::<true, EDGE, S>(pass, cells, sink)
     } else {
-        pairs_by::<false, CROSS, S>(pass, cells, sink)
+        pairs_by::<false, EDGE, S>(pass, cells, sink)
     }
 }
 
 /// [`pairs`] for the friction form and noise of the pass, in 3D or 2D (`D3`).
 #[inline(always)]
-fn pairs_by<
-    const D3: bool,
-    const CROSS: bool,
-    S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3),
->(
+fn pairs_by<const D3: bool, const EDGE: u8, S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3)>(
     pass: &ForcePass<'_>,
     c: impl Iterator<Item = usize>,
     sink: S,
@@ -420,26 +431,28 @@ fn pairs_by<
     let noise = pass.p.config().kt > 0.0;
     match (pass.p.config().noise, noise) {
         (NoiseVariant::Paper | NoiseVariant::Full, false) => {
-            pairs::<MORRIS, false, D3, CROSS, S>(pass, c, sink)
+            pairs::<MORRIS, false, D3, EDGE, S>(pass, c, sink)
         }
         (NoiseVariant::Paper | NoiseVariant::Full, true) => {
-            pairs::<MORRIS, true, D3, CROSS, S>(pass, c, sink)
+            pairs::<MORRIS, true, D3, EDGE, S>(pass, c, sink)
         }
-        (NoiseVariant::EspanolRevenga, false) => pairs::<ER, false, D3, CROSS, S>(pass, c, sink),
-        (NoiseVariant::EspanolRevenga, true) => pairs::<ER, true, D3, CROSS, S>(pass, c, sink),
-        (NoiseVariant::Central, false) => pairs::<CENTRAL, false, D3, CROSS, S>(pass, c, sink),
-        (NoiseVariant::Central, true) => pairs::<CENTRAL, true, D3, CROSS, S>(pass, c, sink),
+        (NoiseVariant::EspanolRevenga, false) => pairs::<ER, false, D3, EDGE, S>(pass, c, sink),
+        (NoiseVariant::EspanolRevenga, true) => pairs::<ER, true, D3, EDGE, S>(pass, c, sink),
+        (NoiseVariant::Central, false) => pairs::<CENTRAL, false, D3, EDGE, S>(pass, c, sink),
+        (NoiseVariant::Central, true) => pairs::<CENTRAL, true, D3, EDGE, S>(pass, c, sink),
     }
 }
 
 /// The pair forces of the pass's pairs in `cells`, or (`CROSS`) across the sliding
-/// boundary, where `j` is seen as its image above the box, moving `jump` faster.
+/// boundary, where `j` is seen as its image above the box, moving `jump` faster;
+/// with `WALLS`, fluid-wall pairs' friction (and so their noise) scaled by the
+/// velocity extrapolation into the wall ([`wall_factor`]).
 #[inline(always)]
 fn pairs<
     const FRICTION: u8,
     const NOISE: bool,
     const D3: bool,
-    const CROSS: bool,
+    const EDGE: u8,
     S: FnMut(usize, usize, usize, usize, &Vec3, &Vec3),
 >(
     pass: &ForcePass<'_>,
@@ -474,6 +487,14 @@ fn pairs<
         jump: 0.0,
     });
     let jump = Vec3::new(shear.jump, 0.0, 0.0);
+    let walls = cfg.walls.unwrap_or(crate::Walls {
+        kind: u8::MAX,
+        lo: 0.0,
+        hi: 0.0,
+        u_lo: 0.0,
+        u_hi: 0.0,
+        extrapolate: false,
+    });
     let body = |sa, sb, i: usize, j: usize, rij: Vec3, r2| {
         let r = math::sqrt(r2);
         let (fk, sqrt_fk) = if NOISE {
@@ -484,30 +505,26 @@ fn pairs<
         // 1/r^2 for the projections on e = r_ij/r: e (e.v) = r_ij (r_ij.v)/r^2
         // (no projection for coincident particles).
         let inv_r2 = if r2 > 0.0 { 1.0 / r2 } else { 0.0 };
-        let vij = if CROSS {
+        let vij = if EDGE == CROSS {
             st.vel[i] - (st.vel[j] + jump)
         } else {
             st.vel[i] - st.vel[j]
         };
         let mut fij = rij * ((pterm[sa] + pterm[sb]) * fk);
         // The friction coefficient is `gamma = c F`, `c` from the densities.
-        let c = match FRICTION {
-            MORRIS => {
-                let c = eta * (inv_d[sa] * inv_d[sa] + inv_d[sb] * inv_d[sb]);
-                fij -= vij * (c * fk);
-                c
-            }
-            ER => {
-                let c = er_a * inv_d[sa] * inv_d[sb];
-                fij -= (vij + rij * (rij.dot(&vij) * inv_r2)) * (c * fk);
-                c
-            }
-            _ => {
-                let c = central_b * (inv_d[sa] * inv_d[sa] + inv_d[sb] * inv_d[sb]);
-                fij -= rij * (c * fk * rij.dot(&vij) * inv_r2);
-                c
-            }
+        let mut c = match FRICTION {
+            MORRIS => eta * (inv_d[sa] * inv_d[sa] + inv_d[sb] * inv_d[sb]),
+            ER => er_a * inv_d[sa] * inv_d[sb],
+            _ => central_b * (inv_d[sa] * inv_d[sa] + inv_d[sb] * inv_d[sb]),
         };
+        if EDGE == WALLS {
+            c *= wall_factor(&walls, st, i, j);
+        }
+        match FRICTION {
+            MORRIS => fij -= vij * (c * fk),
+            ER => fij -= (vij + rij * (rij.dot(&vij) * inv_r2)) * (c * fk),
+            _ => fij -= rij * (c * fk * rij.dot(&vij) * inv_r2),
+        }
         if NOISE {
             // Keyed by the particle indices, the ranks of the ids ([`crate::noise`]).
             let (a, b) = (i as u32, j as u32);
@@ -522,10 +539,41 @@ fn pairs<
         }
         sink(sa, sb, i, j, &rij, &fij);
     };
-    if CROSS {
+    if EDGE == CROSS {
         grid.for_each_crossing_pair(st.pos, d.bins, support, &shear, body);
     } else {
         grid.for_each_pair_in(cells, st.pos, d.bins, support, body);
+    }
+}
+
+/// The largest factor of the wall extrapolation (Morris, Fox & Zhu 1997).
+const BETA_MAX: Real = 1.5;
+
+/// The factor on the friction of a pair of a fluid particle `a` and a wall particle
+/// `b` (either way round; 1 for any other pair): the wall particle is given the
+/// velocity that extrapolates the fluid's, relative to the wall, linearly through
+/// zero at the wall surface, `v_b = v_w - (d_b/d_a)(v_a - v_w)` with `d_a`, `d_b`
+/// their distances from the surface, so that the pair's relative velocity is
+/// `beta (v_a - v_w)`, `beta = min(1.5, 1 + d_b/d_a)` (1.5 for a fluid particle at
+/// or beyond the surface). Scaling the friction coefficient by `beta` scales the
+/// noise's variance with it, so the pair keeps its fluctuation-dissipation balance.
+#[inline(always)]
+fn wall_factor(w: &crate::Walls, st: Input<'_>, i: usize, j: usize) -> Real {
+    let (wi, wj) = (st.kind[i] == w.kind, st.kind[j] == w.kind);
+    if wi == wj {
+        return 1.0;
+    }
+    let (a, b) = if wj { (i, j) } else { (j, i) };
+    let (ya, yb) = (st.pos[a].y, st.pos[b].y);
+    let (da, db) = if yb < w.lo {
+        (ya - w.lo, w.lo - yb)
+    } else {
+        (w.hi - ya, yb - w.hi)
+    };
+    if da > 0.0 {
+        math::min(BETA_MAX, 1.0 + db / da)
+    } else {
+        BETA_MAX
     }
 }
 

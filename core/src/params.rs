@@ -48,6 +48,10 @@ pub struct Walls {
     pub u_lo: Real,
     /// Velocity of the top wall along x.
     pub u_hi: Real,
+    /// Extrapolate the fluid's velocity into the wall in fluid-wall friction
+    /// (Morris, Fox & Zhu 1997), which moves the no-slip plane onto the surface;
+    /// without it the plane lies about half a lattice spacing inside the wall.
+    pub extrapolate: bool,
 }
 
 /// Lees-Edwards shear: the periodic images above and below the box slide along x
@@ -296,6 +300,11 @@ impl Params {
     /// The validated configuration.
     pub fn config(&self) -> &Config {
         &self.cfg
+    }
+
+    /// Whether fluid-wall friction extrapolates the fluid's velocity into the walls.
+    pub fn extrapolates(&self) -> bool {
+        matches!(self.cfg.walls, Some(w) if w.extrapolate)
     }
 
     /// The kernel.

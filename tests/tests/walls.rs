@@ -19,8 +19,8 @@ use sdpd_tests::{lattice_sim, lattice_viscosity, particle_sim, reduced_2d};
 const NW: u32 = 3;
 
 /// A channel of `h` fluid rows between two walls of `NW` rows moving at `u_lo`,
-/// `u_hi`, in `dim` dimensions.
-fn channel(mut cfg: Config, h: u32, u: [Real; 2]) -> (Config, Lattice) {
+/// `u_hi`, in `dim` dimensions, with or without the velocity extrapolation.
+fn channel(mut cfg: Config, h: u32, u: [Real; 2], extrapolate: bool) -> (Config, Lattice) {
     let ny = h + 2 * NW;
     let n = if cfg.dim == 2 { [9, ny, 1] } else { [9, ny, 9] };
     let lattice = Lattice::solvent(n, 1.0, 0.0);
@@ -32,6 +32,7 @@ fn channel(mut cfg: Config, h: u32, u: [Real; 2]) -> (Config, Lattice) {
         hi: (NW + h) as Real,
         u_lo: u[0],
         u_hi: u[1],
+        extrapolate,
     });
     (cfg, lattice)
 }
@@ -78,13 +79,13 @@ fn fit_quadratic(s: &[Slab]) -> [f64; 3] {
 /// Poiseuille between walls at kT = 0: run `t_end` (in decay times `tau =
 /// H^2/(pi^2 nu)`) from rest, returning the configuration, `eta_eff` and the
 /// fluid rows.
-fn poiseuille(dim: u8, h: u32, t_end: Real) -> (Config, Real, Vec<Slab>) {
+fn poiseuille(dim: u8, h: u32, t_end: Real, extrapolate: bool) -> (Config, Real, Vec<Slab>) {
     let base = if dim == 2 {
         reduced_2d([9.0, 9.0])
     } else {
         Config::reduced(9)
     };
-    let (mut cfg, lattice) = channel(base, h, [0.0, 0.0]);
+    let (mut cfg, lattice) = channel(base, h, [0.0, 0.0], extrapolate);
     cfg.kt = 0.0;
     cfg.dt = 0.01;
     let hh = h as Real;
@@ -101,10 +102,19 @@ fn poiseuille(dim: u8, h: u32, t_end: Real) -> (Config, Real, Vec<Slab>) {
     (cfg, eta_eff, rows)
 }
 
+/// The measured slip lengths (dx) of the frozen wall and of the extrapolated one.
+const SLIP: [(bool, f64, f64); 2] = [(false, 0.45, 0.75), (true, 0.1, 0.35)];
+
 #[test]
 fn poiseuille_between_walls_matches_the_analytic_profile_2d() {
+    for (extrapolate, slip_lo, slip_hi) in SLIP {
+        poiseuille_profile(extrapolate, slip_lo, slip_hi);
+    }
+}
+
+fn poiseuille_profile(extrapolate: bool, slip_lo: f64, slip_hi: f64) {
     let h = 20;
-    let (cfg, eta_eff, rows) = poiseuille(2, h, 8.0);
+    let (cfg, eta_eff, rows) = poiseuille(2, h, 8.0, extrapolate);
     let w = cfg.walls.unwrap();
     let g = match cfg.body {
         BodyForce::Constant(g) => g.x,
@@ -132,21 +142,21 @@ fn poiseuille_between_walls_matches_the_analytic_profile_2d() {
         worst_eff = worst_eff.max((s.vx - want).abs() / vmax);
     }
     println!(
-        "2D Poiseuille H = {h}: zeros at {z0:.3}, {z1:.3} (walls {}, {}), slip {slip:.3} dx, \
+        "2D Poiseuille H = {h}, extrapolate {extrapolate}: zeros at {z0:.3}, {z1:.3} (walls {}, {}), slip {slip:.3} dx, \
          peak {peak:.5} vs v_max {vmax:.5}, worst row {:.2}% of v_max (with the slip {:.2}%)",
         w.lo,
         w.hi,
         100.0 * worst,
         100.0 * worst_eff
     );
-    // Measured: the no-slip planes lie 0.60 dx beyond the wall surfaces, close to
-    // the first row of wall particles (0.5 dx): the frozen-particle wall has a slip
-    // length of about half a lattice spacing, the same on both walls.
+    // Measured: the frozen wall's no-slip planes lie 0.60 dx beyond the surfaces,
+    // close to the first row of wall particles (0.5 dx); the extrapolation brings
+    // them to 0.23 dx (its factor is capped at 1.5). The same on both walls.
     assert!(
         (z0 + z1 - (w.lo + w.hi) as f64).abs() < 0.02,
         "asymmetric: {z0}, {z1}"
     );
-    assert!(slip > 0.45 && slip < 0.75, "slip length {slip} dx");
+    assert!(slip > slip_lo && slip < slip_hi, "slip length {slip} dx");
     // With it, the profile is the Newtonian parabola with the lattice viscosity.
     assert!(
         worst_eff < 0.01,
@@ -158,7 +168,7 @@ fn poiseuille_between_walls_matches_the_analytic_profile_2d() {
 #[test]
 fn poiseuille_start_up_follows_its_series() {
     let h = 20;
-    let (cfg, eta_eff, rows) = poiseuille(2, h, 0.25);
+    let (cfg, eta_eff, rows) = poiseuille(2, h, 0.25, false);
     let w = cfg.walls.unwrap();
     let g = match cfg.body {
         BodyForce::Constant(g) => g.x as f64,
@@ -208,8 +218,14 @@ fn poiseuille_start_up_follows_its_series() {
 
 #[test]
 fn couette_between_walls_is_linear_with_the_wall_velocities() {
+    for (extrapolate, slip_lo, slip_hi) in SLIP {
+        couette_profile(extrapolate, slip_lo, slip_hi);
+    }
+}
+
+fn couette_profile(extrapolate: bool, slip_lo: f64, slip_hi: f64) {
     let h = 16;
-    let (mut cfg, lattice) = channel(reduced_2d([9.0, 9.0]), h, [-0.1, 0.1]);
+    let (mut cfg, lattice) = channel(reduced_2d([9.0, 9.0]), h, [-0.1, 0.1], extrapolate);
     cfg.kt = 0.0;
     cfg.dt = 0.01;
     let eta_eff = lattice_viscosity(&cfg, cfg.noise);
@@ -239,23 +255,27 @@ fn couette_between_walls_is_linear_with_the_wall_velocities() {
         worst = worst.max((s.vx as f64 - line).abs() / 0.1);
     }
     println!(
-        "Couette H = {h}: velocity -0.1 at {z0:.3}, 0.1 at {z1:.3}, slip {slip:.3} dx, \
+        "Couette H = {h}, extrapolate {extrapolate}: velocity -0.1 at {z0:.3}, 0.1 at {z1:.3}, slip {slip:.3} dx, \
          worst row off the line {:.3}% of u",
         100.0 * worst
     );
     assert!(mv.abs() < 1e-4, "mean flow {mv}");
     assert!(worst < 0.005, "not linear: {:.3}% of u", 100.0 * worst);
-    // The same slip as the Poiseuille flow's.
-    assert!(slip > 0.45 && slip < 0.75, "slip length {slip} dx");
+    // The same slip as the Poiseuille flow's (0.65 and 0.21 dx measured).
+    assert!(slip > slip_lo && slip < slip_hi, "slip length {slip} dx");
 }
 
 #[test]
 fn fluid_next_to_walls_keeps_the_set_temperature_per_axis() {
     // Resting walls and a moving pair (Couette): the fluid's peculiar temperature
     // (velocities minus the steady profile) is kT on each axis.
-    for u in [[0.0, 0.0], [-0.1, 0.1]] {
+    for (u, extrapolate) in [
+        ([0.0, 0.0], false),
+        ([-0.1, 0.1], false),
+        ([-0.1, 0.1], true),
+    ] {
         let h = 12;
-        let (cfg, lattice) = channel(reduced_2d([9.0, 9.0]), h, u);
+        let (cfg, lattice) = channel(reduced_2d([9.0, 9.0]), h, u, extrapolate);
         let p = Params::new(&cfg).unwrap();
         let mut sim = lattice_sim(cfg, &lattice);
         sim.run(1000).expect("stable");
@@ -305,7 +325,7 @@ fn fluid_next_to_walls_keeps_the_set_temperature_per_axis() {
 
 #[test]
 fn wall_particles_keep_their_velocity_and_move_with_it() {
-    let (cfg, lattice) = channel(reduced_2d([9.0, 9.0]), 8, [-0.1, 0.2]);
+    let (cfg, lattice) = channel(reduced_2d([9.0, 9.0]), 8, [-0.1, 0.2], false);
     let mut sim = lattice_sim(cfg, &lattice);
     let before: Vec<(Vec3, Vec3)> = sim
         .positions()
@@ -336,7 +356,7 @@ fn wall_particles_keep_their_velocity_and_move_with_it() {
 fn a_fluid_particle_that_crosses_a_wall_is_reflected_and_counted() {
     // One fluid particle just above the bottom wall surface, flying into it faster
     // than the wall's pressure can stop it within one step.
-    let (mut cfg, lattice) = channel(reduced_2d([9.0, 9.0]), 4, [0.0, 0.0]);
+    let (mut cfg, lattice) = channel(reduced_2d([9.0, 9.0]), 4, [0.0, 0.0], false);
     cfg.kt = 0.0;
     let w = cfg.walls.unwrap();
     let mut ps = Vec::new();
@@ -371,7 +391,7 @@ fn a_fluid_particle_that_crosses_a_wall_is_reflected_and_counted() {
 
 #[test]
 fn walls_are_checked_when_built() {
-    let (cfg, _) = channel(reduced_2d([9.0, 9.0]), 8, [0.0, 0.1]);
+    let (cfg, _) = channel(reduced_2d([9.0, 9.0]), 8, [0.0, 0.1], false);
     let w = cfg.walls.unwrap();
     let fluid = |y: Real| Particle {
         id: 1,
