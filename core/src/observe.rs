@@ -193,6 +193,19 @@ pub fn for_each_unwrapped(sim: &Sim<'_>, c: usize, mut f: impl FnMut(usize, Vec3
     }
 }
 
+/// Visit the bead positions of chain `c` unwrapped as [`for_each_unwrapped`] does,
+/// all shifted by whole box lengths so that the chain's centre of mass lies in the
+/// box `[0, L)` on every axis: the chain in one piece, where it is (for drawing).
+pub fn for_each_unwrapped_centred(sim: &Sim<'_>, c: usize, mut f: impl FnMut(usize, Vec3)) {
+    let com = chain_shape(sim, c).com;
+    let len = sim.params().config().box_len;
+    let mut shift = Vec3::zeros();
+    for a in 0..3 {
+        shift[a] = -math::floor(com[a] / len[a]) * len[a];
+    }
+    for_each_unwrapped(sim, c, |k, r| f(k, r + shift));
+}
+
 /// `Rg^2`, `Re^2` and centre of mass of chain `c`.
 pub fn chain_shape(sim: &Sim<'_>, c: usize) -> ChainShape {
     let n = sim.chains()[c].len as Real;
@@ -421,4 +434,65 @@ pub fn structure_factor(
         *o = 1.0 + 2.0 * sum / n as Real;
     }
     true
+}
+
+/// The mean flow of one slab, filled by [`peculiar_temperature`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FlowSlab {
+    /// Mass-weighted mean velocity of the particles in the slab (0 when empty).
+    pub mean_v: Vec3,
+    /// Their total mass.
+    pub mass: Real,
+}
+
+/// Peculiar kinetic temperature per axis: the kinetic temperature of the
+/// velocities less the local mean flow, the mean being taken over `slabs.len()`
+/// equal slabs of `[0, L_axis)` along the gradient axis `axis` (1 for the
+/// reverse-Poiseuille flow along `y`). On return `slabs` holds each slab's mean
+/// flow, and
+///
+/// `T_a = sum_i m_i (v_ia - u_a(slab of i))^2 / (N - S)`
+///
+/// with `S` the number of non-empty slabs (each slab mean takes one degree of
+/// freedom per axis; `N` when that leaves none). With one slab this is
+/// [`Kinetic::temperature`]. Unlike that, a sheared or driven flow does not heat
+/// it: a uniform shear `v_x = gamma y` plus thermal velocities gives back their
+/// temperature (up to the shear across one slab width, `m (gamma w)^2 / 12`).
+/// Zeros without particles or slabs, or for an axis above 2.
+pub fn peculiar_temperature(sim: &Sim<'_>, axis: usize, slabs: &mut [FlowSlab]) -> [Real; 3] {
+    let ns = slabs.len();
+    let n = sim.len();
+    if ns == 0 || n == 0 || axis > 2 {
+        return [0.0; 3];
+    }
+    let w = sim.params().config().box_len[axis] / ns as Real;
+    let slab_of = |p: &Vec3| {
+        let k = math::max(p[axis] / w, 0.0) as usize;
+        if k >= ns { ns - 1 } else { k }
+    };
+    slabs.fill(FlowSlab::default());
+    for (i, (x, v)) in sim.positions().iter().zip(sim.velocities()).enumerate() {
+        let s = &mut slabs[slab_of(x)];
+        s.mean_v += v * sim.mass(i);
+        s.mass += sim.mass(i);
+    }
+    let mut nonempty = 0usize;
+    for s in slabs.iter_mut() {
+        if s.mass > 0.0 {
+            s.mean_v /= s.mass;
+            nonempty += 1;
+        }
+    }
+    let mut t = [0.0; 3];
+    for (i, (x, v)) in sim.positions().iter().zip(sim.velocities()).enumerate() {
+        let d = v - slabs[slab_of(x)].mean_v;
+        for a in 0..3 {
+            t[a] += sim.mass(i) * d[a] * d[a];
+        }
+    }
+    let dof = if n > nonempty { n - nonempty } else { n } as Real;
+    for x in &mut t {
+        *x /= dof;
+    }
+    t
 }

@@ -1,10 +1,10 @@
 //! The core's measurements against hand calculations and exact answers: the
 //! Irving-Kirkwood slab stress of a hand-placed pair, the momentum balance of
-//! reverse-Poiseuille flow, Rouse modes of a pure cosine chain, and the structure
-//! factor of a dimer.
+//! reverse-Poiseuille flow, the peculiar temperature of a sheared flow, Rouse modes
+//! of a pure cosine chain, and the structure factor of a dimer.
 
 use sdpd::kernel::Kernel;
-use sdpd::observe::{self, StressSlab};
+use sdpd::observe::{self, FlowSlab, StressSlab};
 use sdpd::{BodyForce, Chain, Config, Particle, Real, Vec3};
 use sdpd_tests::{SINGLE, lattice_sim, particle_sim, reduced_2d, solvent};
 
@@ -121,6 +121,99 @@ fn reverse_poiseuille_shear_stress_balances_the_body_force() {
         worst < 0.03,
         "momentum balance off by {:.2}% of rho g L / 4",
         100.0 * worst
+    );
+}
+
+#[test]
+fn peculiar_temperature_removes_a_shear_flow() {
+    // Three slabs of width 3 along y in a 9^3 box, four particles at each slab's
+    // centre: v = (gamma y, 0, 0) + thermal velocities (+-a, +-b, +-c) that sum to
+    // zero in each slab. The slab means are then exactly gamma y, and the peculiar
+    // temperature is sum d^2 / (N - S) = 12 a^2 / 9 per axis; the plain kinetic
+    // temperature also counts the flow along x.
+    let cfg = Config::reduced(9);
+    let (gamma, a, b, c): (Real, Real, Real, Real) = (0.4, 0.75, 0.5, 1.25);
+    let signs = [
+        [1.0, 1.0, 1.0],
+        [-1.0, -1.0, 1.0],
+        [1.0, -1.0, -1.0],
+        [-1.0, 1.0, -1.0],
+    ];
+    let mut parts = Vec::new();
+    for k in 0..3 {
+        let y = 1.5 + 3.0 * k as Real;
+        for (j, s) in signs.iter().enumerate() {
+            let mut p = at(
+                parts.len() as u32,
+                0,
+                1.0 + 2.0 * j as Real,
+                y,
+                2.0 + k as Real,
+            );
+            p.vel = Vec3::new(gamma * y + s[0] * a, s[1] * b, s[2] * c);
+            parts.push(p);
+        }
+    }
+    let sim = particle_sim(&cfg, &parts, &[]).unwrap();
+    let mut slabs = [FlowSlab::default(); 3];
+    let t = observe::peculiar_temperature(&sim, 1, &mut slabs);
+    let tol: Real = if SINGLE { 1e-5 } else { 1e-12 };
+    let want = [12.0 * a * a / 9.0, 12.0 * b * b / 9.0, 12.0 * c * c / 9.0];
+    for ax in 0..3 {
+        assert!(
+            (t[ax] - want[ax]).abs() < tol,
+            "T_{ax} = {} vs {}",
+            t[ax],
+            want[ax]
+        );
+    }
+    for (k, s) in slabs.iter().enumerate() {
+        let y = 1.5 + 3.0 * k as Real;
+        assert!(
+            (s.mean_v - Vec3::new(gamma * y, 0.0, 0.0)).norm() < tol,
+            "slab {k}"
+        );
+        assert_eq!(s.mass, 4.0);
+    }
+    // The plain kinetic temperature includes the flow: along x the shear adds
+    // 4 sum_k (gamma (y_k - 4.5))^2 / 11 = 8 (3 gamma)^2 / 11.
+    let kin = observe::kinetic(&sim).temperature;
+    let flow = 8.0 * (3.0 * gamma) * (3.0 * gamma) / 11.0;
+    assert!(
+        (kin[0] - (12.0 * a * a / 11.0 + flow)).abs() < tol,
+        "kinetic T_x {}",
+        kin[0]
+    );
+    assert!(kin[0] > t[0] + 0.5);
+    // One slab: the mean flow is the centre-of-mass velocity, as `kinetic`.
+    let mut one = [FlowSlab::default(); 1];
+    let t1 = observe::peculiar_temperature(&sim, 1, &mut one);
+    for ax in 0..3 {
+        assert!((t1[ax] - kin[ax]).abs() < tol, "one slab, axis {ax}");
+    }
+}
+
+#[test]
+fn a_chain_across_the_boundary_is_drawn_in_one_piece() {
+    // Beads at x = 8.0, 8.8, 0.6, 1.4 in a box of 9: unwrapped 8.0 .. 10.4, centre
+    // of mass 9.2, shifted by -9 into the box: -1.0, -0.2, 0.6, 1.4.
+    let cfg = Config::reduced(9);
+    let xs = [8.0, 8.8, 0.6, 1.4];
+    let parts: Vec<Particle> = (0..4).map(|i| at(i, 1, xs[i as usize], 4.0, 4.0)).collect();
+    let sim = particle_sim(&cfg, &parts, &[Chain { first: 0, len: 4 }]).unwrap();
+    let mut got = Vec::new();
+    observe::for_each_unwrapped_centred(&sim, 0, |k, r| got.push((k, r)));
+    let want = [-1.0, -0.2, 0.6, 1.4];
+    let tol: Real = if SINGLE { 1e-5 } else { 1e-12 };
+    assert_eq!(got.len(), 4);
+    for (k, r) in &got {
+        assert!((r.x - want[*k]).abs() < tol, "bead {k}: x = {}", r.x);
+        assert_eq!((r.y, r.z), (4.0, 4.0));
+    }
+    let com: Real = got.iter().map(|(_, r)| r.x).sum::<Real>() / 4.0;
+    assert!(
+        (0.0..9.0).contains(&com),
+        "centre of mass {com} outside the box"
     );
 }
 
