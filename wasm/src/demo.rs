@@ -13,6 +13,25 @@ use sdpd::{BodyForce, BuildError, Config, ParamError, Params, Real, Sim, Sizes, 
 /// The presets the page offers, in the order of `sdpd_init`'s index.
 pub const BROWSER_PRESETS: [&str; 3] = ["rpf-2d", "chain-3d", "melt-2d"];
 
+/// The page's own lattice for a preset, where it differs from the core's: chain-3d
+/// in a 10^3 box (1000 particles) rather than 14^3 (2744), so that the 3D scene
+/// steps at the display's rate. The same scene on the command line is
+/// `sdpd run chain-3d --set box.n=[10,10,10]` ([`cli_args`]).
+pub const DEMO_BOX: [(&str, [u32; 3], &str); 1] = [(
+    "chain-3d",
+    [10, 10, 10],
+    "one 3D chain of 16 beads tumbling in solvent, 10^3 box (the CLI preset: 14^3), reduced units",
+)];
+
+/// The arguments that turn the core preset `name` into the page's scene, as the
+/// CLI takes them (` --set box.n=[10,10,10]`, or nothing).
+pub fn cli_args(name: &str, out: &mut impl Write) -> fmt::Result {
+    match DEMO_BOX.iter().find(|d| d.0 == name) {
+        Some((_, n, _)) => write!(out, " --set box.n=[{},{},{}]", n[0], n[1], n[2]),
+        None => Ok(()),
+    }
+}
+
 /// Control: thermal energy `kT`.
 pub const P_KT: u32 = 0;
 /// Control: reverse-Poiseuille body-force amplitude `g` (0 with no body force).
@@ -234,6 +253,11 @@ pub fn browser_scene(index: u32, seed: f64) -> Result<Scene, Fail> {
         value: index as f64,
         allowed: "a preset of the core",
     })?;
+    if let Some((_, n, about)) = DEMO_BOX.iter().find(|d| d.0 == *name) {
+        scene.lattice.n = *n;
+        scene.config.box_len = scene.lattice.box_len();
+        scene.about = about;
+    }
     if seed >= 0.0 {
         scene.config.seed = seed_value(seed)?;
     }

@@ -21,7 +21,7 @@
 pub mod demo;
 
 use demo::{Buf, Change, Fail};
-use sdpd::observe::{self, Slab};
+use sdpd::observe::{self, FlowSlab, Slab};
 use sdpd::preset::Scene;
 use sdpd::{Real, Sizes, Store};
 use std::sync::Mutex;
@@ -75,8 +75,16 @@ pub mod stat {
     pub const BOX: usize = 16;
     /// Kinetic energy.
     pub const KINETIC_ENERGY: usize = 19;
+    /// Peculiar kinetic temperature along x, y, z (three entries): the mean flow
+    /// of each slab along y removed (`observe::peculiar_temperature`, slabs of
+    /// about 2 dx).
+    pub const PECULIAR_TEMPERATURE: usize = 20;
+    /// Root mean square end-to-end distance over the chains (0 without chains).
+    pub const RE_RMS: usize = 23;
+    /// 1 with a body force, 0 without.
+    pub const BODY_FORCE: usize = 24;
     /// Number of entries.
-    pub const LEN: usize = 20;
+    pub const LEN: usize = 25;
 }
 
 /// Everything the page keeps between calls.
@@ -104,6 +112,10 @@ struct App {
     slabs: [Slab; MAX_SLABS],
     /// The profile of [`sdpd_profile`].
     profile: [f64; PROFILE_COLUMNS * MAX_SLABS],
+    /// Mean flow per slab of the peculiar temperature.
+    flow: [FlowSlab; MAX_SLABS],
+    /// One chain's bead positions, x y z each, of [`sdpd_chain_unwrapped`].
+    chain: [f64; 3 * MAX_PARTICLES],
 }
 
 impl App {
@@ -124,6 +136,11 @@ impl App {
                 density: [0.0; sdpd::MAX_KINDS],
             }; MAX_SLABS],
             profile: [0.0; PROFILE_COLUMNS * MAX_SLABS],
+            flow: [FlowSlab {
+                mean_v: sdpd::Vec3::new(0.0, 0.0, 0.0),
+                mass: 0.0,
+            }; MAX_SLABS],
+            chain: [0.0; 3 * MAX_PARTICLES],
         }
     }
 
@@ -234,11 +251,20 @@ pub extern "C" fn sdpd_preset_name(i: u32) -> u32 {
 /// Write the one-line description of browser preset `i` to the text buffer.
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_preset_about(i: u32) -> u32 {
-    let about = demo::BROWSER_PRESETS
-        .get(i as usize)
-        .and_then(|n| sdpd::preset::find(n))
-        .map_or("", |s| s.about);
+    let about = demo::browser_scene(i, -1.0).map_or("", |s| s.about);
     set_text(format_args!("{about}"))
+}
+
+/// Write the CLI arguments that give browser preset `i` from the core preset of
+/// that name to the text buffer (` --set box.n=[10,10,10]`, or nothing); its length.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_preset_args(i: u32) -> u32 {
+    let name = demo::BROWSER_PRESETS.get(i as usize).copied().unwrap_or("");
+    app(|a| {
+        a.text.clear();
+        let _ = demo::cli_args(name, &mut a.text);
+        a.text.bytes().len() as u32
+    })
 }
 
 /// Index of the running browser preset.
@@ -362,6 +388,12 @@ pub extern "C" fn sdpd_real_bytes() -> u32 {
     core::mem::size_of::<Real>() as u32
 }
 
+/// The step counter (0 without a simulation; cheaper than [`sdpd_observe`]).
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_step_count() -> f64 {
+    app(|a| a.store.sim().map_or(0.0, |s| s.step_count() as f64))
+}
+
 /// Number of particles (0 without a simulation).
 #[unsafe(no_mangle)]
 pub extern "C" fn sdpd_len() -> u32 {
@@ -444,18 +476,29 @@ pub extern "C" fn sdpd_observe() -> *const f64 {
             st[stat::BOX + ax] = cfg.box_len[ax] as f64;
         }
         st[stat::TEMPERATURE_MEAN] = kin.mean_temperature(cfg.dim) as f64;
-        let mut rg2 = 0.0;
+        let slabs = ((cfg.box_len[1] / 2.0 + 0.5) as usize).clamp(1, MAX_SLABS);
+        let peculiar = observe::peculiar_temperature(&sim, 1, &mut a.flow[..slabs]);
+        for (ax, t) in peculiar.iter().enumerate() {
+            st[stat::PECULIAR_TEMPERATURE + ax] = *t as f64;
+        }
+        let (mut rg2, mut re2) = (0.0, 0.0);
         for c in 0..sim.chains().len() {
             let s = observe::chain_shape(&sim, c);
             rg[c] = sdpd::math::sqrt(s.rg2) as f64;
             rg2 += s.rg2 as f64;
+            re2 += s.re2 as f64;
         }
         let nc = sim.chains().len();
-        st[stat::RG_RMS] = if nc > 0 {
-            sdpd::math::sqrt((rg2 / nc as f64) as Real) as f64
-        } else {
-            0.0
+        let rms = |sum: f64| {
+            if nc > 0 {
+                sdpd::math::sqrt((sum / nc as f64) as Real) as f64
+            } else {
+                0.0
+            }
         };
+        st[stat::RG_RMS] = rms(rg2);
+        st[stat::RE_RMS] = rms(re2);
+        st[stat::BODY_FORCE] = f64::from(u8::from(cfg.body != sdpd::BodyForce::None));
         st[stat::DT] = cfg.dt as f64;
         st[stat::DT_LIMIT] = limit as f64;
         st[stat::DT_LIMIT_KIND] = sdpd::Limits::NAMES
@@ -470,6 +513,45 @@ pub extern "C" fn sdpd_observe() -> *const f64 {
         st[stat::KINETIC_ENERGY] = kin.energy as f64;
         st.as_ptr()
     })
+}
+
+/// Fill the chain buffer (at `sdpd_chain_buf_ptr()`) with the beads of chain `c`
+/// in order, x y z each as f64, unwrapped across the periodic box around the
+/// chain's centre of mass (`observe::for_each_unwrapped_centred`); the number of
+/// beads (0 for no such chain).
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_chain_unwrapped(c: u32) -> u32 {
+    app(|a| {
+        let Some(sim) = a.store.sim() else { return 0 };
+        let c = c as usize;
+        if c >= sim.chains().len() {
+            return 0;
+        }
+        let out = &mut a.chain;
+        observe::for_each_unwrapped_centred(&sim, c, |k, r| {
+            for ax in 0..3 {
+                out[3 * k + ax] = r[ax] as f64;
+            }
+        });
+        sim.chains()[c].len
+    })
+}
+
+/// Index of the first bead of chain `c` (its beads are consecutive); 0 for no such chain.
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_chain_first(c: u32) -> u32 {
+    app(|a| {
+        a.store
+            .sim()
+            .and_then(|s| s.chains().get(c as usize).map(|ch| ch.first))
+            .unwrap_or(0)
+    })
+}
+
+/// Address of the chain buffer filled by [`sdpd_chain_unwrapped`].
+#[unsafe(no_mangle)]
+pub extern "C" fn sdpd_chain_buf_ptr() -> *const f64 {
+    app(|a| a.chain.as_ptr())
 }
 
 /// Address of the radii of gyration, `sdpd_chain_count()` f64, after [`sdpd_observe`].

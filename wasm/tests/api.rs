@@ -6,9 +6,14 @@ use sdpd::{HeapStore, Sizes};
 use sdpd_wasm::demo::{self, Buf, Fail, P_BEADS, P_ETA, P_KT, P_SEED};
 use sdpd_wasm::*;
 
-/// The core alone, in heap storage: the hash of `name` after `steps` steps.
+/// The core alone, in heap storage: the hash of `name` after `steps` steps, with
+/// the page's own lattice where it has one (chain-3d: 10^3).
 fn direct_hash(name: &str, steps: u64) -> u64 {
-    let scene = sdpd::preset::find(name).unwrap();
+    let mut scene = *sdpd::preset::find(name).unwrap();
+    if let Some((_, n, _)) = demo::DEMO_BOX.iter().find(|d| d.0 == name) {
+        scene.lattice.n = *n;
+        scene.config.box_len = [n[0] as sdpd::Real, n[1] as sdpd::Real, n[2] as sdpd::Real];
+    }
     let mut store = HeapStore::new(scene.sizes().unwrap());
     let mut sim = scene.build(store.view()).unwrap();
     sim.run(steps).unwrap();
@@ -25,6 +30,9 @@ fn exports_match_the_core_and_refuse_bad_values() {
         sdpd_hash_hex();
         assert_eq!(text_str(), format!("0x{:016x}", direct_hash(name, 5)));
     }
+
+    assert_eq!(sdpd_preset_args(1), 23);
+    assert_eq!(text_str(), " --set box.n=[10,10,10]");
 
     assert_eq!(sdpd_init(0, -1.0), 0);
     sdpd_step(2);
@@ -66,13 +74,13 @@ fn capacity_and_text_buffers() {
         e,
         Fail::Capacity {
             what: "particles",
-            needed: 2744,
+            needed: 1000,
             capacity: 100
         }
     );
     assert_eq!(
         e.to_string(),
-        "the scene needs 2744 particles but the page holds 100: allowed particles <= 100"
+        "the scene needs 1000 particles but the page holds 100: allowed particles <= 100"
     );
     let page = Sizes {
         particles: MAX_PARTICLES,
@@ -89,4 +97,24 @@ fn capacity_and_text_buffers() {
     let mut b = Buf::<2>::new();
     b.set(format_args!("\u{e9}\u{e9}"));
     assert_eq!(b.as_str(), "\u{e9}");
+}
+
+#[test]
+fn the_page_scene_of_chain_3d_is_the_core_preset_in_a_smaller_box() {
+    let core = *sdpd::preset::find("chain-3d").unwrap();
+    let page = demo::browser_scene(1, -1.0).unwrap();
+    assert_eq!(page.lattice.n, [10, 10, 10]);
+    assert_eq!(page.config.box_len, [10.0, 10.0, 10.0]);
+    // Everything else as the core's.
+    let mut same = page;
+    same.lattice.n = core.lattice.n;
+    same.config.box_len = core.config.box_len;
+    same.about = core.about;
+    assert_eq!(same, core);
+    let mut args = Buf::<64>::new();
+    demo::cli_args("chain-3d", &mut args).unwrap();
+    assert_eq!(args.as_str(), " --set box.n=[10,10,10]");
+    args.clear();
+    demo::cli_args("rpf-2d", &mut args).unwrap();
+    assert_eq!(args.as_str(), "");
 }

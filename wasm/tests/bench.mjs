@@ -39,7 +39,8 @@ function wasmRun(index) {
 }
 
 function nativeRun(name) {
-  const out = execFileSync(native, [name, String(steps)], { encoding: 'utf8' });
+  const args = sim.presets().find((p) => p.name === name).args;
+  const out = execFileSync(native, [name, String(steps), ...args], { encoding: 'utf8' });
   return {
     hash: out.match(/^state-hash: (0x[0-9a-f]{16})$/m)?.[1],
     rate: Number(out.match(/^steps\/s: ([0-9.]+)$/m)?.[1]),

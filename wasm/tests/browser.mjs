@@ -2,11 +2,13 @@
 // driven by playwright-core), with the page served on 127.0.0.1 by wasm/serve.mjs:
 // the page loads without console errors, steps advance, the displayed hash after K
 // steps equals the native one for every preset, controls take effect and bad values
-// are refused visibly, 3D scenes rotate, and the screenshot shows particles.
+// are refused visibly, 3D scenes rotate, the v_x colouring, the preset given by
+// name or number, the first plot per scene, the 3D chain drawn in one piece, and
+// the screenshot shows particles.
 //
 //   node wasm/tests/browser.mjs PRESET_HASH_BINARY SCREENSHOT.png [K [SCREENSHOT_STEP]]
 
-import { mkdtempSync, rmSync, mkdirSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, rmSync, mkdirSync, writeFileSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, dirname } from 'node:path';
 import { execFileSync } from 'node:child_process';
@@ -14,6 +16,7 @@ import assert from 'node:assert/strict';
 import { chromium } from 'playwright-core';
 import { serve } from '../serve.mjs';
 import { decodePng, encodePngIndexed } from './png.mjs';
+import { Sdpd } from '../www/sdpd.js';
 
 const [native, shotPath, kArg] = process.argv.slice(2);
 if (!native || !shotPath) {
@@ -24,8 +27,13 @@ const K = Number(kArg ?? 20);
 const SHOT_STEP = Number(process.argv[5] ?? 150);
 const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
 
+// The CLI arguments that make each core preset into the page's scene.
+const module = await Sdpd.load(readFileSync(new URL('../www/sdpd_wasm.wasm', import.meta.url)));
+const presetArgs = Object.fromEntries(module.presets().map((p) => [p.name, p.args]));
+
 function nativeHash(name, steps) {
-  const out = execFileSync(native, [name, String(steps)], { encoding: 'utf8' });
+  const args = [name, String(steps), ...presetArgs[name]];
+  const out = execFileSync(native, args, { encoding: 'utf8' });
   const m = out.match(/^state-hash: (0x[0-9a-f]{16})$/m);
   assert.ok(m, `no state-hash line in: ${out}`);
   return m[1];
@@ -214,6 +222,111 @@ try {
     assert.ok(moved > 1000, `only ${moved} pixels changed`);
     const c = pixelCounts(b, [0x0f, 0x14, 0x20]);
     assert.ok(c.orange > 50, `only ${c.orange} bead pixels in 3D`);
+  });
+
+  await check('chain-3d: 1000 particles, the CLI line names the smaller box', async () => {
+    await page.selectOption('#preset', '1');
+    await pause();
+    assert.equal(await text('particles'), '1000');
+    assert.match(await text('cli'), /^sdpd run chain-3d --set box\.n=\[10,10,10\] --steps \d+ --print-hash$/);
+    await page.click('#run');
+    await page.waitForFunction(() => Number(document.getElementById('sps').textContent) > 0);
+    await page.waitForTimeout(2500);
+    console.log(`     chain-3d in the page: ${await text('sps')} steps/s`);
+    await pause();
+  });
+
+  await check('chain-3d: the chain is drawn in one piece around its centre of mass', async () => {
+    await page.click('#reset');
+    await runTo(400);
+    const { chains, box } = await page.evaluate(() => ({
+      chains: window.demo.chains.map((c) => Array.from(c)),
+      box: window.demo.box,
+    }));
+    assert.equal(chains.length, 1);
+    const ch = chains[0];
+    assert.equal(ch.length, 3 * 16);
+    let worst = 0;
+    for (let k = 3; k < ch.length; k += 3) {
+      const d = Math.hypot(ch[k] - ch[k - 3], ch[k + 1] - ch[k - 2], ch[k + 2] - ch[k - 1]);
+      worst = Math.max(worst, d);
+    }
+    console.log(`     longest drawn bond ${worst.toFixed(3)} (box ${box[0]})`);
+    assert.ok(worst < box[0] / 2, `drawn bond ${worst} longer than half the box`);
+    for (let a = 0; a < 3; a++) {
+      let com = 0;
+      for (let k = a; k < ch.length; k += 3) com += ch[k] / 16;
+      assert.ok(com >= 0 && com < box[a], `centre of mass ${com} outside the box on axis ${a}`);
+    }
+  });
+
+  await check('the first plot: velocity profile with a body force, R_e without', async () => {
+    for (const [index, want] of [[0, 'profile'], [1, 'end-to-end'], [2, 'end-to-end']]) {
+      await page.selectOption('#preset', String(index));
+      await pause();
+      await nextFrames();
+      assert.equal(await page.getAttribute('#plot-profile', 'data-plot'), want, `preset ${index}`);
+    }
+    assert.match(await text('plot1-title'), /end-to-end/);
+    await page.selectOption('#preset', '0');
+    await nextFrames();
+    assert.match(await text('plot1-title'), /velocity profile/);
+  });
+
+  await check('the temperature plot and readout are the peculiar temperature', async () => {
+    await pause();
+    await runTo(200);
+    assert.match(await page.textContent('.plots'), /peculiar temperature per axis/);
+    const t = (await text('ptemp-axes')).split(',').map(Number);
+    assert.equal(t.length, 2);
+    for (const x of t) assert.ok(Math.abs(x - 1) < 0.2, `peculiar T ${t} at kT = 1`);
+  });
+
+  await check('colour by v_x: the toggle changes the colours', async () => {
+    await pause();
+    const view = page.locator('#view');
+    const a = await view.screenshot();
+    await page.check('#color-vx');
+    await nextFrames();
+    const b = await view.screenshot();
+    const red = (png) => {
+      const { width, height, rgba } = decodePng(png);
+      let n = 0;
+      for (let p = 0; p < width * height; p++) {
+        // Red, not orange (the beads): g and b alike, well below r.
+        const [r, g, b] = [rgba[4 * p], rgba[4 * p + 1], rgba[4 * p + 2]];
+        if (r > g + 50 && Math.abs(g - b) < 30) n++;
+      }
+      return n;
+    };
+    const changed = pixelDiff(a, b);
+    const scale = await page.evaluate(() => window.demo.vxScale);
+    console.log(`     ${changed} pixels changed, red pixels ${red(a)} -> ${red(b)}, scale +-${scale.toFixed(2)}`);
+    assert.ok(changed > 1000, `only ${changed} pixels changed`);
+    assert.ok(red(b) > red(a) + 200, 'no particles coloured by positive v_x');
+    assert.ok(scale > 0);
+    await page.uncheck('#color-vx');
+    await nextFrames();
+    assert.ok(pixelDiff(a, await view.screenshot()) < 200, 'unchecking does not restore the colours');
+  });
+
+  await check('the preset is taken by name or by number (drop-down and URL)', async () => {
+    await page.selectOption('#preset', { label: 'melt-2d' });
+    assert.equal(await page.inputValue('#preset'), '2');
+    await page.selectOption('#preset', '1');
+    await nextFrames();
+    assert.equal(await text('particles'), '1000');
+    for (const [q, index] of [['chain-3d', '1'], ['1', '1'], ['melt-2d', '2'], ['2', '2'], ['rpf-2d', '0']]) {
+      await page.goto(`${url}?preset=${q}&paused=1`);
+      await page.waitForSelector('body[data-ready="1"]');
+      assert.equal(await page.inputValue('#preset'), index, `?preset=${q}`);
+      assert.equal(await text('message'), '', `?preset=${q}`);
+    }
+    await page.goto(`${url}?preset=7&paused=1`);
+    await page.waitForSelector('body[data-ready="1"]');
+    assert.match(await text('message'), /preset = 7 is unknown: allowed rpf-2d \(0\), chain-3d \(1\), melt-2d \(2\)/);
+    await page.goto(`${url}?paused=1`);
+    await page.waitForSelector('body[data-ready="1"]');
   });
 
   await check('screenshot shows particles', async () => {

@@ -16,9 +16,12 @@ if (!wasmPath || !native) {
 }
 const K = Number(kArg ?? 20);
 
+let presetArgs = {}; // name -> the CLI arguments of the page's scene
+
 function nativeHash(name, steps, seed) {
   const args = [name, String(steps)];
   if (seed !== undefined) args.push(String(seed));
+  args.push(...(presetArgs[name] ?? []));
   const out = execFileSync(native, args, { encoding: 'utf8' });
   const m = out.match(/^state-hash: (0x[0-9a-f]{16})$/m);
   assert.ok(m, `no state-hash line in: ${out}`);
@@ -47,6 +50,7 @@ function throwsCode(fn, code, pattern) {
 
 const sim = await Sdpd.load(readFileSync(wasmPath));
 const presets = sim.presets();
+presetArgs = Object.fromEntries(presets.map((p) => [p.name, p.args]));
 assert.deepEqual(presets.map((p) => p.name), ['rpf-2d', 'chain-3d', 'melt-2d']);
 
 for (const p of presets) {

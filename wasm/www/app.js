@@ -6,6 +6,7 @@ import { Sdpd, P } from './sdpd.js';
 const $ = (id) => document.getElementById(id);
 const BG = '#0f1420';
 const SOLVENT = 'rgba(90, 170, 255, 0.55)';
+const SOLVENT_3D = 'rgba(90, 170, 255, 0.12)'; // faded: the chain is what a 3D scene shows
 const BEAD = '#ff8a3d';
 const BOND = '#ffc49a';
 const FRAME_BUDGET_MS = 12; // stepping time per animation frame
@@ -24,6 +25,9 @@ let profFrames = []; // recent profiles (mean vx per slab), newest last
 let profSlabs = 0;
 let lastProfStep = -1;
 let rate = { t: 0, step: 0, value: 0 };
+// What the last frame drew, for the tests: the chains' bead positions as drawn
+// (3D: unwrapped around each chain's centre of mass) and the v_x colour scale.
+window.demo = { chains: [], vxScale: 0, box: [0, 0, 0] };
 
 function showError(msg) {
   $('message').textContent = msg;
@@ -154,7 +158,7 @@ function wireControls() {
   });
   $('runto').addEventListener('click', () => {
     const n = $('runto-n').valueAsNumber;
-    const now = sim.observe().step;
+    const now = sim.stepCount();
     if (!(Number.isInteger(n) && n >= 0)) {
       showError(`run to step = ${$('runto-n').value} is out of range: allowed an integer >= 0`);
       return;
@@ -174,6 +178,7 @@ function wireControls() {
     }
   });
   $('show-solvent').addEventListener('change', () => draw());
+  $('color-vx').addEventListener('change', () => draw());
   let drag = null;
   const view = $('view');
   view.addEventListener('pointerdown', (e) => {
@@ -196,7 +201,7 @@ function wireControls() {
 
 function advance() {
   if (!running) return;
-  const now = sim.observe().step;
+  const now = sim.stepCount();
   let n = stepsPerFrame;
   if (target !== null) n = Math.min(n, target - now);
   if (n > 0) {
@@ -210,7 +215,7 @@ function advance() {
     const perStep = ms / n;
     stepsPerFrame = Math.max(1, Math.min(500, Math.floor(FRAME_BUDGET_MS / Math.max(perStep, 1e-3))));
   }
-  if (target !== null && sim.observe().step >= target) setRunning(false);
+  if (target !== null && sim.stepCount() >= target) setRunning(false);
 }
 
 // ---- readouts and averages ----
@@ -236,18 +241,19 @@ function updateReadouts(o) {
   $('chains').textContent = `${o.chains} x ${sim.get(P.beads)}`;
   $('temp-axes').textContent = o.temperature.slice(0, dim).map((x) => fmt(x)).join(', ');
   $('temp').textContent = fmt(o.temperatureMean);
+  $('ptemp-axes').textContent = o.peculiarTemperature.slice(0, dim).map((x) => fmt(x)).join(', ');
   $('rg').textContent = o.chains > 0 ? fmt(o.rgRms) : '-';
   const ratio = o.dt / o.dtLimit;
   $('dtinfo').textContent = `${fmt(ratio, 2)} (${o.dtLimitName})`;
   $('hash').textContent = sim.hashHex();
-  const name = sim.presets()[sim.presetIndex()].name;
-  $('cli').textContent = `sdpd run ${name} --steps ${o.step} --print-hash`;
+  const { name, args } = sim.presets()[sim.presetIndex()];
+  $('cli').textContent = `sdpd run ${[name, ...args].join(' ')} --steps ${o.step} --print-hash`;
   $('cli-note').textContent = modified ? 'Controls were changed: that command runs the unchanged preset.' : '';
 }
 
 function sample(o) {
   if (history.length && history[history.length - 1].step === o.step) return;
-  history.push({ step: o.step, t: o.temperature.slice(0, o.dim), rg: o.rgRms, kt: sim.get(P.kt) });
+  history.push({ step: o.step, t: o.peculiarTemperature.slice(0, o.dim), rg: o.rgRms, re: o.reRms, kt: sim.get(P.kt) });
   if (history.length > HISTORY) history.shift();
 }
 
@@ -287,7 +293,8 @@ function fitCanvas(c) {
   return dpr;
 }
 
-function draw() {
+// Draw the scene; `o`: this frame's observables (computed afresh when not given).
+function draw(o = sim.observe()) {
   const c = $('view');
   const dpr = fitCanvas(c);
   const ctx = c.getContext('2d');
@@ -295,7 +302,6 @@ function draw() {
   const H = c.height;
   ctx.fillStyle = BG;
   ctx.fillRect(0, 0, W, H);
-  const o = sim.observe();
   if (!o) return;
   const n = sim.len();
   const pos = sim.positions();
@@ -305,6 +311,7 @@ function draw() {
   const showSolvent = $('show-solvent').checked;
   const pad = 12 * dpr;
   let project;
+  let rot;
   let r;
   if (o.dim === 2) {
     const s = Math.min((W - 2 * pad) / lx, (H - 2 * pad) / ly);
@@ -320,7 +327,7 @@ function draw() {
     const s = (Math.min(W, H) - 2 * pad) / (1.8 * L);
     const [cy, sy, cp, sp] = [Math.cos(yaw), Math.sin(yaw), Math.cos(pitch), Math.sin(pitch)];
     const D = 3 * L;
-    const rot = (x, y, z) => {
+    rot = (x, y, z) => {
       x -= lx / 2; y -= ly / 2; z -= lz / 2;
       const x1 = cy * x + sy * z;
       const z1 = -sy * x + cy * z;
@@ -346,44 +353,103 @@ function draw() {
     }
     ctx.stroke();
   }
+  // Colour by v_x: a diverging scale (blue negative, red positive) over
+  // +-2 sqrt(T_x) (the plain kinetic T_x, which includes the flow), in bins so
+  // that each colour is one path.
+  const byVx = $('color-vx').checked;
+  const vel = byVx ? sim.velocities() : null;
+  const vxScale = byVx ? 2 * Math.sqrt(Math.max(o.temperature[0], 1e-12)) : 0;
+  window.demo.vxScale = vxScale;
+  const BINS = 15;
+  const binOf = (i) => Math.max(0, Math.min(BINS - 1, Math.floor(((vel[3 * i] / vxScale + 1) / 2) * BINS)));
+  const binColor = (b, alpha) => {
+    const t = (b + 0.5) / BINS * 2 - 1; // -1 .. 1
+    const [r, g, bl] = t < 0
+      ? [200 + 170 * t, 200 + 80 * t, 200 - 55 * t]
+      : [200 + 55 * t, 200 - 160 * t, 200 - 160 * t];
+    return `rgba(${Math.round(r)}, ${Math.round(g)}, ${Math.round(bl)}, ${alpha})`;
+  };
   if (showSolvent) {
-    ctx.fillStyle = SOLVENT;
-    ctx.beginPath();
     const rs = Math.max(1, (o.dim === 2 ? 0.8 : 0.5) * r);
+    const alpha = o.dim === 2 ? 0.8 : 0.2;
+    const paths = byVx ? Array.from({ length: BINS }, () => new Path2D()) : [new Path2D()];
     for (let i = 0; i < n; i++) {
       if (kinds[i] === 1) continue;
       const [x, y, f] = project(i);
-      ctx.moveTo(x + rs * f, y);
-      ctx.arc(x, y, rs * f, 0, 2 * Math.PI);
+      const path = paths[byVx ? binOf(i) : 0];
+      path.moveTo(x + rs * f, y);
+      path.arc(x, y, rs * f, 0, 2 * Math.PI);
     }
-    ctx.fill();
+    paths.forEach((path, b) => {
+      ctx.fillStyle = byVx ? binColor(b, alpha) : o.dim === 2 ? SOLVENT : SOLVENT_3D;
+      ctx.fill(path);
+    });
   }
-  // Bonds, skipping the ones that cross a periodic boundary.
+  // The chains. 2D: beads where they are, bonds that cross a periodic boundary
+  // skipped. 3D: each chain unwrapped around its centre of mass (the core's
+  // observe::for_each_unwrapped_centred), so it is drawn in one piece, bonds
+  // between consecutive beads.
+  const drawn = [];
+  if (o.dim === 3) {
+    for (let c = 0; c < o.chains; c++) drawn.push(sim.chainUnwrapped(c));
+  }
+  window.demo.chains = drawn;
+  window.demo.box = o.box;
   ctx.strokeStyle = BOND;
-  ctx.lineWidth = Math.max(1, 0.25 * r);
+  ctx.lineWidth = Math.max(1.5, (o.dim === 3 ? 0.45 : 0.25) * r);
+  ctx.lineCap = 'round';
   ctx.beginPath();
-  for (let k = 0; k < bonds.length; k += 2) {
-    const a = bonds[k];
-    const b = bonds[k + 1];
-    if (Math.abs(pos[3 * a] - pos[3 * b]) > lx / 2 || Math.abs(pos[3 * a + 1] - pos[3 * b + 1]) > ly / 2 ||
-        Math.abs(pos[3 * a + 2] - pos[3 * b + 2]) > lz / 2) continue;
-    const pa = project(a);
-    const pb = project(b);
-    ctx.moveTo(pa[0], pa[1]);
-    ctx.lineTo(pb[0], pb[1]);
+  if (o.dim === 3) {
+    for (const ch of drawn) {
+      for (let k = 0; k + 3 < ch.length; k += 3) {
+        const pa = rot(ch[k], ch[k + 1], ch[k + 2]);
+        const pb = rot(ch[k + 3], ch[k + 4], ch[k + 5]);
+        ctx.moveTo(pa[0], pa[1]);
+        ctx.lineTo(pb[0], pb[1]);
+      }
+    }
+  } else {
+    for (let k = 0; k < bonds.length; k += 2) {
+      const a = bonds[k];
+      const b = bonds[k + 1];
+      if (Math.abs(pos[3 * a] - pos[3 * b]) > lx / 2 || Math.abs(pos[3 * a + 1] - pos[3 * b + 1]) > ly / 2) continue;
+      const pa = project(a);
+      const pb = project(b);
+      ctx.moveTo(pa[0], pa[1]);
+      ctx.lineTo(pb[0], pb[1]);
+    }
   }
   ctx.stroke();
   const beads = [];
-  for (let i = 0; i < n; i++) if (kinds[i] === 1) beads.push(project(i));
-  if (o.dim === 3) beads.sort((p, q) => p[2] - q[2]);
-  ctx.fillStyle = BEAD;
+  if (o.dim === 3) {
+    drawn.forEach((ch, c) => {
+      const first = sim.chainFirst(c);
+      for (let k = 0; k < ch.length; k += 3) beads.push([...rot(ch[k], ch[k + 1], ch[k + 2]), first + k / 3]);
+    });
+    beads.sort((p, q) => p[2] - q[2]);
+  } else {
+    for (let i = 0; i < n; i++) if (kinds[i] === 1) beads.push([...project(i), i]);
+  }
   ctx.strokeStyle = '#7a3300';
   ctx.lineWidth = Math.max(1, 0.08 * r);
-  for (const [x, y, f] of beads) {
+  for (const [x, y, f, i] of beads) {
+    ctx.fillStyle = byVx ? binColor(binOf(i), 1) : BEAD;
     ctx.beginPath();
-    ctx.arc(x, y, Math.max(1.5, 1.2 * r * f), 0, 2 * Math.PI);
+    ctx.arc(x, y, Math.max(1.5, (o.dim === 3 ? 0.8 : 1.2) * r * f), 0, 2 * Math.PI);
     ctx.fill();
     ctx.stroke();
+  }
+  if (byVx) {
+    // Legend: the scale's ends.
+    const bw = 10 * dpr;
+    for (let b = 0; b < BINS; b++) {
+      ctx.fillStyle = binColor(b, 1);
+      ctx.fillRect(pad + b * bw, H - pad - 8 * dpr, bw, 8 * dpr);
+    }
+    ctx.fillStyle = '#cfd4dc';
+    ctx.font = `${11 * dpr}px system-ui, sans-serif`;
+    ctx.textAlign = 'left';
+    ctx.fillText(`v_x from ${fmt(-vxScale, 2)} to ${fmt(vxScale, 2)}`, pad, H - pad - 12 * dpr);
   }
 }
 
@@ -458,16 +524,29 @@ function plot(canvas, series, xlabel, ylabel, { xInteger = false, yRange = null 
   }
 }
 
-function drawPlots(rows) {
-  const o = sim.observe();
-  plot($('plot-profile'), [
-    { points: rows.map((r) => [r.vx, r.y]), color: '#1570ef', dots: true, label: `SDPD, mean of last ${profFrames.length} frames` },
-    { points: rows.map((r) => [r.newton, r.y]), color: '#d92d20', dash: true, label: 'Newtonian (analytic)' },
-  ], 'v_x', 'y', { yRange: [0, o.box[1]] });
+// The first plot: the velocity profile under a body force; without one there is
+// no mean flow to show (the profile would be auto-scaled noise), so the chains'
+// end-to-end distance over time instead.
+function drawPlots(rows, o) {
+  const canvas = $('plot-profile');
+  if (o.bodyForce) {
+    canvas.dataset.plot = 'profile';
+    $('plot1-title').innerHTML = 'velocity profile v<sub>x</sub>(y)';
+    plot(canvas, [
+      { points: rows.map((r) => [r.vx, r.y]), color: '#1570ef', dots: true, label: `SDPD, mean of last ${profFrames.length} frames` },
+      { points: rows.map((r) => [r.newton, r.y]), color: '#d92d20', dash: true, label: 'Newtonian (analytic)' },
+    ], 'v_x', 'y', { yRange: [0, o.box[1]] });
+  } else {
+    canvas.dataset.plot = 'end-to-end';
+    $('plot1-title').innerHTML = 'end-to-end distance R<sub>e</sub> (no body force: no flow profile)';
+    plot(canvas, [
+      { points: o.chains > 0 ? history.map((h) => [h.step, h.re]) : [], color: '#0e9384', label: 'rms over chains' },
+    ], 'step', 'R_e', { xInteger: true });
+  }
   const colors = ['#1570ef', '#12b76a', '#f79009'];
   const temp = [];
   for (let a = 0; a < o.dim; a++) {
-    temp.push({ points: history.map((h) => [h.step, h.t[a]]), color: colors[a], label: `T_${'xyz'[a]}` });
+    temp.push({ points: history.map((h) => [h.step, h.t[a]]), color: colors[a], label: `T_${'xyz'[a]} peculiar` });
   }
   temp.push({ points: history.map((h) => [h.step, h.kt]), color: '#667085', dash: true, label: 'kT set' });
   plot($('plot-temp'), temp, 'step', 'kT', { xInteger: true });
@@ -483,8 +562,8 @@ function frame() {
     sample(o);
     const rows = sampleProfile(o);
     updateReadouts(o);
-    draw();
-    drawPlots(rows);
+    draw(o);
+    drawPlots(rows, o);
   } catch (e) {
     setRunning(false);
     showError(`internal error: ${e.message}`);
@@ -504,9 +583,12 @@ async function main() {
   const names = sim.presets().map((p) => p.name);
   let index = 0;
   if (q.has('preset')) {
-    index = names.indexOf(q.get('preset'));
-    if (index < 0) {
-      showError(`preset = ${q.get('preset')} is unknown: allowed ${names.join(', ')}`);
+    // A name or its index in the drop-down (whose values are the indices).
+    const want = q.get('preset');
+    index = /^[0-9]+$/.test(want) ? Number(want) : names.indexOf(want);
+    if (!(index >= 0 && index < names.length)) {
+      const allowed = names.map((n, i) => `${n} (${i})`).join(', ');
+      showError(`preset = ${want} is unknown: allowed ${allowed}`);
       index = 0;
     }
   }

@@ -21,7 +21,8 @@ export const P = {
 const S = {
   step: 0, time: 1, particles: 2, temperature: 3, temperatureMean: 6, rgRms: 7,
   dt: 8, dtLimit: 9, dtLimitKind: 10, maxStretch: 11, densityMean: 12, chains: 13,
-  bonds: 14, dim: 15, box: 16, kineticEnergy: 19,
+  bonds: 14, dim: 15, box: 16, kineticEnergy: 19, peculiarTemperature: 20, reRms: 23,
+  bodyForce: 24, len: 25,
 };
 export const LIMIT_NAMES = ['sound', 'viscous', 'body-force', 'fene'];
 export const PROFILE_COLUMNS = 6;
@@ -79,7 +80,9 @@ export class Sdpd {
     for (let i = 0; i < this.x.sdpd_preset_count(); i++) {
       const name = this.text(this.x.sdpd_preset_name(i));
       const about = this.text(this.x.sdpd_preset_about(i));
-      out.push({ index: i, name, about });
+      // The CLI arguments that make the core preset `name` into this scene.
+      const cli = this.text(this.x.sdpd_preset_args(i)).trim();
+      out.push({ index: i, name, about, args: cli ? cli.split(' ') : [] });
     }
     return out;
   }
@@ -105,6 +108,7 @@ export class Sdpd {
   set(param, value) { this.check(this.x.sdpd_set(param, Number(value))); }
   get(param) { return this.x.sdpd_get(param); }
   presetIndex() { return this.x.sdpd_preset_index(); }
+  stepCount() { return this.x.sdpd_step_count(); }
   len() { return this.x.sdpd_len(); }
   dim() { return this.x.sdpd_dim(); }
   hashHex() { return this.text(this.x.sdpd_hash_hex()); }
@@ -128,7 +132,7 @@ export class Sdpd {
   observe() {
     const ptr = this.x.sdpd_observe();
     if (ptr === 0) return null;
-    const s = new Float64Array(this.memory.buffer, ptr, 20);
+    const s = new Float64Array(this.memory.buffer, ptr, S.len);
     const chains = s[S.chains];
     return {
       step: s[S.step],
@@ -148,7 +152,19 @@ export class Sdpd {
       dim: s[S.dim],
       box: [s[S.box], s[S.box + 1], s[S.box + 2]],
       kineticEnergy: s[S.kineticEnergy],
+      peculiarTemperature: [s[S.peculiarTemperature], s[S.peculiarTemperature + 1], s[S.peculiarTemperature + 2]],
+      reRms: s[S.reRms],
+      bodyForce: s[S.bodyForce] === 1,
     };
+  }
+
+  // The beads of chain `c`, x y z each, unwrapped around its centre of mass (a
+  // copy: valid after the next step).
+  chainFirst(c) { return this.x.sdpd_chain_first(c); }
+
+  chainUnwrapped(c) {
+    const n = this.x.sdpd_chain_unwrapped(c);
+    return new Float64Array(this.memory.buffer, this.x.sdpd_chain_buf_ptr(), 3 * n).slice();
   }
 
   // PROFILE_COLUMNS numbers per slab: y, mean vx, Newtonian vx, count,
