@@ -332,14 +332,23 @@ try {
   await check('screenshot shows particles', async () => {
     await page.selectOption('#preset', '0');
     await pause();
+    await page.click('#reset');
     await runTo(SHOT_STEP);
-    mkdirSync(dirname(shotPath), { recursive: true });
-    writeFileSync(shotPath, encodePngIndexed(decodePng(await page.screenshot({ fullPage: true }))));
+    // The README's caption names this step and hash (tests/ci/suite-docs.sh checks
+    // it against the CLI).
+    const shown = await text('hash');
+    console.log(`     rpf-2d at step ${SHOT_STEP}: ${shown}`);
+    assert.equal(shown, nativeHash('rpf-2d', SHOT_STEP));
     const c = pixelCounts(await page.locator('#view').screenshot(), [0x0f, 0x14, 0x20]);
     console.log(`     canvas: ${c.other} of ${c.total} pixels not background, ${c.blue} solvent, ${c.orange} bead`);
     assert.ok(c.other > 0.03 * c.total, 'canvas mostly blank');
     assert.ok(c.blue > 0.01 * c.total, 'too little solvent drawn');
     assert.ok(c.orange > 0.003 * c.total, 'too few beads drawn');
+    // The kept screenshot colours by v_x, so that it shows the flow.
+    await page.check('#color-vx');
+    await nextFrames();
+    mkdirSync(dirname(shotPath), { recursive: true });
+    writeFileSync(shotPath, encodePngIndexed(decodePng(await page.screenshot({ fullPage: true }))));
     console.log(`     screenshot: ${shotPath}`);
   });
 
