@@ -26,7 +26,8 @@ use sdpd::preset::Scene;
 use sdpd::{Real, Sizes, Store};
 use std::sync::Mutex;
 
-/// Particle capacity: the largest browser preset (`chain-3d`, 14^3 = 2744) and headroom.
+/// Particle capacity: the core's `chain-3d` preset (14^3 = 2744; the page's own
+/// scenes need at most 1152) and headroom.
 pub const MAX_PARTICLES: usize = 3072;
 /// Cell capacity (the presets need at most 136).
 pub const MAX_CELLS: usize = 512;
