@@ -1,7 +1,9 @@
 //! Observables, computed only when asked: kinetic energy, momentum and per-axis
 //! kinetic temperature; density statistics; bond stretch; chain shape.
+//!
+//! The kinetic observables are the fluid's: wall particles ([`crate::Walls`]),
+//! which move as their wall does, are left out of them.
 
-use crate::cells::min_image;
 use crate::sim::Sim;
 use crate::{Real, Vec3, math};
 
@@ -30,12 +32,26 @@ impl Kinetic {
     }
 }
 
-/// Kinetic energy, momentum and temperature.
+/// Whether particle `i` belongs to the fluid (is not a wall particle).
+#[inline]
+fn fluid(sim: &Sim<'_>, i: usize) -> bool {
+    match sim.params().config().walls {
+        Some(w) => sim.kinds()[i] != w.kind,
+        None => true,
+    }
+}
+
+/// Kinetic energy, momentum and temperature of the fluid.
 pub fn kinetic(sim: &Sim<'_>) -> Kinetic {
     let mut p = Vec3::zeros();
     let mut m = 0.0;
     let mut e = 0.0;
+    let mut n = 0usize;
     for (i, v) in sim.velocities().iter().enumerate() {
+        if !fluid(sim, i) {
+            continue;
+        }
+        n += 1;
         let mi = sim.mass(i);
         p += v * mi;
         m += mi;
@@ -44,13 +60,15 @@ pub fn kinetic(sim: &Sim<'_>) -> Kinetic {
     let u = if m > 0.0 { p / m } else { Vec3::zeros() };
     let mut t = [0.0; 3];
     for (i, v) in sim.velocities().iter().enumerate() {
+        if !fluid(sim, i) {
+            continue;
+        }
         let d = v - u;
         let mi = sim.mass(i);
         for a in 0..3 {
             t[a] += mi * d[a] * d[a];
         }
     }
-    let n = sim.len();
     let dof = if n > 1 { (n - 1) as Real } else { 1.0 };
     for x in &mut t {
         *x /= dof;
@@ -65,7 +83,8 @@ pub fn kinetic(sim: &Sim<'_>) -> Kinetic {
 
 /// Kinetic temperature of each particle kind,
 /// `T_k = sum_{i of kind k} m_i |v_i - u|^2 / (dim n_k)` (energy units), `u` the
-/// centre-of-mass velocity of the whole system; 0 for a kind with no particle.
+/// centre-of-mass velocity of the fluid; 0 for a kind with no particle and for
+/// the walls' kind.
 /// With the thermostat working near chains, the beads' `T` equals the solvent's.
 ///
 /// ```
@@ -89,6 +108,9 @@ pub fn kind_temperatures(sim: &Sim<'_>) -> [Real; crate::MAX_KINDS] {
     let mut p = Vec3::zeros();
     let mut m = 0.0;
     for (i, v) in sim.velocities().iter().enumerate() {
+        if !fluid(sim, i) {
+            continue;
+        }
         let mi = sim.mass(i);
         p += v * mi;
         m += mi;
@@ -97,6 +119,9 @@ pub fn kind_temperatures(sim: &Sim<'_>) -> [Real; crate::MAX_KINDS] {
     let mut sum = [0.0; crate::MAX_KINDS];
     let mut count = [0u32; crate::MAX_KINDS];
     for (i, (v, &k)) in sim.velocities().iter().zip(sim.kinds()).enumerate() {
+        if !fluid(sim, i) {
+            continue;
+        }
         let d = v - u;
         sum[k as usize] += sim.mass(i) * d.norm_squared();
         count[k as usize] += 1;
@@ -178,17 +203,17 @@ pub struct ChainShape {
 }
 
 /// Visit the unwrapped bead positions of chain `c` in order: the first bead as
-/// stored, each next one at its bond's minimum-image offset.
+/// stored, each next one at its bond's minimum-image offset (across the sliding
+/// boundary under shear, [`Sim::min_image`]).
 pub fn for_each_unwrapped(sim: &Sim<'_>, c: usize, mut f: impl FnMut(usize, Vec3)) {
     let ch = sim.chains()[c];
     let pos = sim.positions();
-    let len = sim.params().config().box_len;
     let first = ch.first as usize;
     let mut r = pos[first];
     f(0, r);
     for k in 1..ch.len as usize {
         let i = first + k;
-        r += min_image(pos[i] - pos[i - 1], &len);
+        r += sim.min_image(pos[i] - pos[i - 1]);
         f(k, r);
     }
 }
@@ -461,8 +486,7 @@ pub struct FlowSlab {
 /// Zeros without particles or slabs, or for an axis above 2.
 pub fn peculiar_temperature(sim: &Sim<'_>, axis: usize, slabs: &mut [FlowSlab]) -> [Real; 3] {
     let ns = slabs.len();
-    let n = sim.len();
-    if ns == 0 || n == 0 || axis > 2 {
+    if ns == 0 || sim.is_empty() || axis > 2 {
         return [0.0; 3];
     }
     let w = sim.params().config().box_len[axis] / ns as Real;
@@ -471,7 +495,12 @@ pub fn peculiar_temperature(sim: &Sim<'_>, axis: usize, slabs: &mut [FlowSlab]) 
         if k >= ns { ns - 1 } else { k }
     };
     slabs.fill(FlowSlab::default());
+    let mut n = 0usize;
     for (i, (x, v)) in sim.positions().iter().zip(sim.velocities()).enumerate() {
+        if !fluid(sim, i) {
+            continue;
+        }
+        n += 1;
         let s = &mut slabs[slab_of(x)];
         s.mean_v += v * sim.mass(i);
         s.mass += sim.mass(i);
@@ -485,10 +514,16 @@ pub fn peculiar_temperature(sim: &Sim<'_>, axis: usize, slabs: &mut [FlowSlab]) 
     }
     let mut t = [0.0; 3];
     for (i, (x, v)) in sim.positions().iter().zip(sim.velocities()).enumerate() {
+        if !fluid(sim, i) {
+            continue;
+        }
         let d = v - slabs[slab_of(x)].mean_v;
         for a in 0..3 {
             t[a] += sim.mass(i) * d[a] * d[a];
         }
+    }
+    if n == 0 {
+        return [0.0; 3];
     }
     let dof = if n > nonempty { n - nonempty } else { n } as Real;
     for x in &mut t {

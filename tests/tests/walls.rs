@@ -320,6 +320,12 @@ fn fluid_next_to_walls_keeps_the_set_temperature_per_axis() {
             rate < 5e-4,
             "the safety net is used {rate:.1e} per particle and step"
         );
+        // The observables leave the walls out: their kind has no temperature, and
+        // the fluid's peculiar T_y is near kT in a single sample.
+        assert_eq!(observe::kind_temperatures(&sim)[1], 0.0);
+        let mut flow = vec![observe::FlowSlab::default(); 12];
+        let tp = observe::peculiar_temperature(&sim, 1, &mut flow);
+        assert!((tp[1] - 1.0).abs() < 0.25, "peculiar T_y {}", tp[1]);
     }
 }
 
