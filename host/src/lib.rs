@@ -4,6 +4,7 @@
 
 pub mod accuracy;
 pub mod analyze;
+pub mod app;
 pub mod checkpoint;
 pub mod cli;
 pub mod error;

@@ -52,7 +52,7 @@ fn chain_scene_round_trips_through_the_data_file() {
     // The same scene built by the core, as the CLI builds it.
     let set = |s: &str| sdpd_cli::scenefile::parse_set(s).unwrap();
     let (spec, src, sizes) =
-        sdpd_cli::cli::load("chain-3d", &[set(sets[1]), set(sets[3])]).unwrap();
+        sdpd_cli::app::load("chain-3d", &[set(sets[1]), set(sets[3])]).unwrap();
     let mut store = HeapStore::new(sizes);
     let sim = sdpd_cli::setup::build(&spec, &src, &mut store).unwrap();
     let n = sim.len();

@@ -3,10 +3,9 @@
 //! checkpoint), several at a time on threads, then `analyze` on all the traces.
 
 use super::ReportArgs;
-use crate::cli;
+use crate::app::{self, Overrides, Sets};
 use crate::error::{Failure, Result};
 use crate::run::{self, Outputs};
-use crate::scenefile::parse_set;
 use clap::Args;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -26,12 +25,8 @@ pub struct SweepArgs {
     /// Runs at a time [default: the machine's cores].
     #[arg(long, value_name = "N")]
     pub jobs: Option<usize>,
-    /// Steps of each run (overrides `steps`).
-    #[arg(long)]
-    pub steps: Option<u64>,
-    /// Override a scene key, as for `sdpd run` (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
+    #[command(flatten)]
+    pub overrides: Overrides,
     /// Folder of the traces `n<N>-s<seed>.mcap` and their checkpoints.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
@@ -53,9 +48,6 @@ pub struct SweepRun {
     pub trace: PathBuf,
 }
 
-/// Scene overrides of one run.
-pub type Sets = Vec<(String, toml::Value)>;
-
 /// The runs of a sweep, validated (every scene parses and fits) before any runs.
 pub fn plan(a: &SweepArgs) -> Result<Vec<(SweepRun, Sets)>> {
     if a.beads.is_empty() || a.beads.contains(&0) {
@@ -69,16 +61,8 @@ pub fn plan(a: &SweepArgs) -> Result<Vec<(SweepRun, Sets)>> {
     if a.jobs == Some(0) {
         return Err(Failure::input("--jobs 0: allowed 1 or more"));
     }
-    let mut base = Vec::new();
-    for s in &a.set {
-        base.push(parse_set(s)?);
-    }
-    if let Some(s) = a.steps {
-        let v = i64::try_from(s)
-            .map_err(|_| Failure::input(format!("--steps {s}: allowed 0 to {}", i64::MAX)))?;
-        base.push(("steps".into(), toml::Value::Integer(v)));
-    }
-    let (spec0, _, _) = cli::load(&a.scene, &base)?;
+    let base = a.overrides.sets()?;
+    let (spec0, _, _) = app::load(&a.scene, &base)?;
     let mut runs = Vec::new();
     for &n in &a.beads {
         for k in 0..a.seeds {
@@ -87,7 +71,7 @@ pub fn plan(a: &SweepArgs) -> Result<Vec<(SweepRun, Sets)>> {
             sets.push(("chains.beads".into(), toml::Value::Integer(n as i64)));
             sets.push(("seed".into(), toml::Value::Integer(seed as i64)));
             // Validate now: a bad length fails before anything runs.
-            cli::load(&a.scene, &sets)
+            app::load(&a.scene, &sets)
                 .map_err(|e| e.context(format!("sweep run N = {n}, seed {seed}")))?;
             runs.push((
                 SweepRun {
@@ -114,10 +98,10 @@ fn outputs(r: &SweepRun, overwrite: bool) -> Outputs {
 }
 
 fn one(scene: &str, sets: &[(String, toml::Value)], r: &SweepRun, overwrite: bool) -> Result<()> {
-    let (spec, src, sizes) = cli::load(scene, sets)?;
+    let (spec, src, sizes) = app::load(scene, sets)?;
     let out = outputs(r, overwrite);
     // The sweep runs one scene per core already: one thread each.
-    cli::run_new(
+    app::run_new(
         &spec,
         &src,
         sizes,

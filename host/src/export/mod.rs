@@ -8,8 +8,8 @@
 pub mod lammps;
 pub mod profiles;
 
+use crate::app::{self, Overrides};
 use crate::error::{Failure, Result};
-use crate::scenefile::parse_set;
 use crate::setup;
 use clap::Args;
 use sdpd::HeapStore;
@@ -25,12 +25,8 @@ pub struct ExportArgs {
     /// Output folder.
     #[arg(short, long, value_name = "DIR")]
     pub out: PathBuf,
-    /// Override a scene key, typed like the file: --set fluid.kt=0.5 (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
-    /// Number of steps of the exported run (overrides `steps`).
-    #[arg(long)]
-    pub steps: Option<u64>,
+    #[command(flatten)]
+    pub overrides: Overrides,
     /// Also write sdpd's total force on each particle of the exported state
     /// (`forces.sdpd.txt`: id fx fy fz), to check the mapping against LAMMPS's `run 0`.
     #[arg(long)]
@@ -45,16 +41,7 @@ pub fn cmd_export(a: &ExportArgs) -> Result<()> {
             a.engine
         )));
     }
-    let mut sets = Vec::new();
-    for s in &a.set {
-        sets.push(parse_set(s)?);
-    }
-    if let Some(n) = a.steps {
-        let v = i64::try_from(n)
-            .map_err(|_| Failure::input(format!("--steps {n}: allowed 0 to {}", i64::MAX)))?;
-        sets.push(("steps".to_string(), toml::Value::Integer(v)));
-    }
-    let (spec, src, sizes) = crate::cli::load(&a.scene, &sets)?;
+    let (spec, src, sizes) = app::load(&a.scene, &a.overrides.sets()?)?;
     let mut store = HeapStore::new(sizes);
     let sim = setup::build(&spec, &src, &mut store)?;
     lammps::check(&spec, &src, &sim)?;

@@ -1,0 +1,183 @@
+//! `sdpd check`: a scene validated without running it: counts, time-step limits,
+//! stability, memory and a run-time estimate from a short timed trial.
+
+use super::{SceneArgs, load};
+use crate::error::{Failure, Result};
+use crate::scenefile::DtRule;
+use crate::setup::{self, accelerates, bytes, memory_needed};
+use clap::Args;
+use sdpd::{HeapStore, Limits, Real};
+use std::time::Instant;
+
+/// Options of `sdpd check`.
+#[derive(Args, Debug)]
+pub struct CheckArgs {
+    /// Scene file or preset name.
+    scene: String,
+    #[command(flatten)]
+    scene_args: SceneArgs,
+    /// Steps of the timed trial run behind the run-time estimate (0: no trial).
+    #[arg(long, value_name = "N")]
+    trial_steps: Option<u64>,
+}
+
+fn fmt_limit(x: Real) -> String {
+    if x.is_finite() {
+        format!("{x:.4e}")
+    } else {
+        "none".into()
+    }
+}
+
+/// Run `sdpd check`.
+pub fn cmd_check(a: &CheckArgs) -> Result<()> {
+    let sets = a.scene_args.sets(None)?;
+    let (spec, src, sizes) = load(&a.scene, &sets)?;
+    let mut store = HeapStore::new(sizes);
+    let mut sim = setup::build(&spec, &src, &mut store)?;
+    let limits: Limits = sim.start_limits();
+    let (bname, blim) = limits.binding();
+    crate::trace::log_time_scale(spec.config.dt, spec.steps)
+        .map_err(|e| Failure::input(format!("{}: {e}", src.origin)))?;
+    let c = &spec.config;
+    let l = &spec.lattice;
+    let dt = c.dt;
+    let beads = l.chains as u64 * if l.chains > 0 { l.beads as u64 } else { 0 };
+    println!(
+        "scene      {} ({}, units {})",
+        spec.name,
+        src.origin,
+        spec.units.name()
+    );
+    if !spec.about.is_empty() {
+        println!("about      {}", spec.about);
+    }
+    println!(
+        "particles  {} ({} solvent, {beads} beads in {} chains of {})",
+        sim.len(),
+        sim.len() as u64 - beads,
+        l.chains,
+        l.beads
+    );
+    println!("bonds      {}", sim.bonds().len());
+    let nz = if c.dim == 3 {
+        format!(" x {}", l.n[2])
+    } else {
+        String::new()
+    };
+    println!(
+        "box        {} x {}{nz} sites, dx = {}, {}D, {} cells",
+        l.n[0],
+        l.n[1],
+        crate::render::real(l.dx),
+        c.dim,
+        sizes.cells
+    );
+    let rule = match spec.dt_rule {
+        DtRule::Explicit => "given".to_string(),
+        DtRule::Fraction(f) => format!("dt_fraction {f} of the binding limit"),
+    };
+    println!(
+        "time step  {} ({rule}), {} steps, simulated time {:.6e}",
+        crate::render::real(dt),
+        spec.steps,
+        spec.steps as f64 * dt as f64
+    );
+    let vflow = sdpd::analytic::flow_speed(sim.params());
+    println!(
+        "limits     sound {} (|v|max = {:.4e}: fastest initial particle {:.4e} + flow peak {:.4e}), viscous {}, body-force {}, fene {} (longest bond {:.4e})",
+        fmt_limit(limits.sound),
+        sim.start_speed(),
+        sim.max_speed(),
+        vflow,
+        fmt_limit(limits.viscous),
+        fmt_limit(limits.body),
+        fmt_limit(limits.fene),
+        sim.max_bond_length()
+    );
+    println!(
+        "binding    {bname} {}: dt is {:.3} of it",
+        fmt_limit(blim),
+        dt / blim,
+    );
+    let (map_line, map_warnings) = crate::stability::report(c.dim, c.noise, c.kernel, &limits, dt);
+    println!("stability  {map_line}");
+    if let Some(acc) = spec.accuracy {
+        let dep = crate::accuracy::departures(acc, c, dt as f64 / blim as f64);
+        let follows = if dep.is_empty() {
+            "the scene follows it".to_string()
+        } else {
+            format!("keys given in the scene win: {}", dep.join(", "))
+        };
+        println!("accuracy   {} ({}); {follows}", acc.name, acc.describe());
+    }
+    println!(
+        "memory     {} ({} of core storage, Sizes::bytes)",
+        bytes(memory_needed(&sizes)),
+        bytes(sizes.bytes() as u128)
+    );
+    let mut warnings = Vec::new();
+    if dt > blim {
+        if !a.scene_args.force {
+            setup::check_dt(&spec, &src, &limits, false)?;
+        }
+        warnings.push(format!(
+            "time.dt is above the binding {bname} limit (--force)"
+        ));
+    } else if dt > 0.8 * blim {
+        warnings.push(format!(
+            "time.dt = {} is within 20% of the binding {bname} limit {}",
+            crate::render::real(dt),
+            fmt_limit(blim)
+        ));
+    }
+    warnings.extend(map_warnings);
+    warnings.extend(spec.accuracy.and_then(|a| a.build_warning()));
+    if accelerates(&spec) {
+        warnings.push(
+            "a constant body force accelerates the whole box: the sound limit shrinks as |v| grows"
+                .to_string(),
+        );
+    }
+    if !c.noise.fdt_exact(c.dim) {
+        warnings.push(format!(
+            "noise.variant = \"{}\" breaks the fluctuation-dissipation theorem in {}D",
+            c.noise.name(),
+            c.dim
+        ));
+    }
+    // Run time from a short timed trial (on a copy of the state: the check leaves
+    // nothing behind).
+    let trial = a.trial_steps.unwrap_or(u64::MAX).min(spec.steps.max(1));
+    if trial > 0 {
+        let start = Instant::now();
+        let mut done = 0u64;
+        while done < trial {
+            sim.step().map_err(|e| {
+                Failure::sim(format!(
+                    "the trial run failed: {e}; the binding limit is {bname} {}",
+                    fmt_limit(blim)
+                ))
+            })?;
+            done += 1;
+            let t = start.elapsed().as_secs_f64();
+            if a.trial_steps.is_none() && (t > 0.5 || done >= 50) && done >= 2 {
+                break;
+            }
+        }
+        let secs = crate::error::fmax(start.elapsed().as_secs_f64(), 1e-9);
+        let rate = done as f64 / secs;
+        println!(
+            "estimate   {:.1} s for {} steps ({rate:.1} steps/s over {done} timed steps; outputs not counted)",
+            spec.steps as f64 / rate,
+            spec.steps
+        );
+    } else {
+        println!("estimate   skipped (--trial-steps 0)");
+    }
+    for w in &warnings {
+        println!("warning    {w}");
+    }
+    println!("ok");
+    Ok(())
+}
