@@ -166,9 +166,9 @@ pub fn departures(a: &Accuracy, c: &Config, dt_of_binding: f64) -> Vec<String> {
     if (c.support as f64 - h).abs() > 1e-6 * h {
         v.push(format!(
             "kernel.support = {} (preset {} dx = {})",
-            crate::render::real(c.support),
+            crate::number::real(c.support),
             a.support_dx,
-            crate::render::short(h)
+            crate::number::short(h)
         ));
     }
     let f = a.dt_fraction as f64;
@@ -190,10 +190,6 @@ mod tests {
             assert_eq!(find(p.name), Some(p));
         }
         assert_eq!(find("turbo"), None);
-        assert_eq!(
-            crate::keys::choices("accuracy").unwrap(),
-            "\"fast\", \"balanced\" or \"accurate\""
-        );
     }
 
     #[test]

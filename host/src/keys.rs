@@ -379,3 +379,16 @@ pub fn markdown_table() -> String {
     }
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn accuracy_choices_are_the_presets() {
+        assert_eq!(
+            choices("accuracy").unwrap(),
+            "\"fast\", \"balanced\" or \"accurate\""
+        );
+    }
+}

@@ -12,6 +12,7 @@ pub mod export;
 pub mod inspect;
 pub mod keys;
 pub mod lock;
+pub mod number;
 pub mod parallel;
 pub mod pool;
 pub mod progress;

@@ -6,8 +6,8 @@
 
 use crate::checkpoint;
 use crate::error::{Code, Failure, Result};
+use crate::number::real;
 use crate::progress::Progress;
-use crate::render::real;
 use crate::scenefile::Spec;
 use crate::trace::{End, Meta, Trace, probe_writable};
 use sdpd::{Real, Sim, StepError};
@@ -450,8 +450,8 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
         if let (Some(mean), Some(err)) = (temperature.mean(), temperature.error()) {
             println!(
                 "kinetic temperature {} +- {} (mean of {} observations, block-averaged error; set kT = {})",
-                crate::render::short(mean),
-                crate::render::short(format!("{err:.1e}").parse().unwrap_or(err)),
+                crate::number::short(mean),
+                crate::number::short(format!("{err:.1e}").parse().unwrap_or(err)),
                 temperature.count(),
                 real(spec.config.kt)
             );

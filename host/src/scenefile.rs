@@ -5,14 +5,14 @@
 use crate::accuracy::{self, Accuracy};
 use crate::error::{Failure, Result};
 use crate::keys;
-pub use crate::source::{Source, file_key, param_failure};
+pub use crate::source::Source;
 use sdpd::eos::Eos;
 use sdpd::fene::Fene;
 use sdpd::kernel::KernelKind;
 use sdpd::noise::{NoiseVariant, NormalMethod};
 use sdpd::preset::{Scene, Units};
 use sdpd::scene::{Lattice, Placement};
-use sdpd::{BodyForce, Config, MAX_KINDS, Real, Vec3};
+use sdpd::{BodyForce, Config, MAX_KINDS, ParamError, Real, Vec3};
 use serde::Deserialize;
 
 /// Most Rouse modes per chain in a trace (`output.rouse_modes`).
@@ -546,7 +546,7 @@ fn validate(f: File, src: &Source) -> Result<Spec> {
                     "eos.c",
                     format!(
                         "eos.c = {} is out of range: allowed > 0 and finite",
-                        crate::render::num(c as f64)
+                        crate::number::num(c as f64)
                     ),
                 ));
             }
@@ -609,7 +609,7 @@ fn validate(f: File, src: &Source) -> Result<Spec> {
                     "time.dt_fraction",
                     format!(
                         "time.dt_fraction = {} is out of range: allowed 0 < dt_fraction <= 1",
-                        crate::render::num(fr as f64)
+                        crate::number::num(fr as f64)
                     ),
                 ));
             }
@@ -816,7 +816,7 @@ fn check_params(spec: &Spec, src: &Source) -> Result<()> {
             "box.jitter",
             format!(
                 "box.jitter = {} is out of range: allowed 0 <= jitter < 0.5",
-                crate::render::num(j as f64)
+                crate::number::num(j as f64)
             ),
         ),
         sdpd::scene::SceneError::ChainsDoNotFit { needed, available } => {
@@ -839,4 +839,84 @@ fn check_params(spec: &Spec, src: &Source) -> Result<()> {
         other => src.bad("box", other),
     })?;
     Ok(())
+}
+
+/// The scene-file key a core parameter name refers to.
+pub fn file_key(core_field: &str, spec: &Spec) -> String {
+    match core_field {
+        "dim" => "dim".into(),
+        "dx" => "box.dx".into(),
+        "support" => "kernel.support".into(),
+        "box.x" => "box.n[0]".into(),
+        "box.y" => "box.n[1]".into(),
+        "box.z" => "box.n[2]".into(),
+        "eos.p0" if spec.eos_c.is_some() => "eos.c".into(),
+        "eta" => "fluid.eta".into(),
+        "kt" => "fluid.kt".into(),
+        "fene.k" => "chains.k".into(),
+        "fene.r0" => "chains.r0".into(),
+        "kinds" => "particles.kinds".into(),
+        "dt" => "time.dt".into(),
+        "normals" => "noise.normals".into(),
+        "lambda" => "time.lambda".into(),
+        "body.gx" => "body.g[0]".into(),
+        "body.gy" => "body.g[1]".into(),
+        "body.gz" => "body.g[2]".into(),
+        f if f.starts_with("mass[") => format!("particles.masses{}", &f[4..]),
+        f => f.into(),
+    }
+}
+
+/// Map a core parameter error onto the scene file's keys.
+pub fn param_failure(e: &ParamError, spec: &Spec, src: &Source) -> Failure {
+    match *e {
+        ParamError::OutOfRange {
+            field,
+            value,
+            allowed,
+        } => {
+            let key = file_key(field, spec);
+            // The core reports the value as f64; show it at the working precision.
+            let value = crate::number::real(value as sdpd::Real);
+            let shown = if key == "eos.c" {
+                format!(
+                    "eos.c = {} (eos.p0 = {value})",
+                    crate::number::num(spec.eos_c.unwrap_or(0.0) as f64)
+                )
+            } else {
+                format!("{key} = {value}")
+            };
+            src.bad(&key, format!("{shown} is out of range: allowed {allowed}"))
+        }
+        ParamError::Unsupported {
+            field,
+            value,
+            allowed,
+        } => {
+            let key = file_key(field, spec);
+            src.bad(
+                &key,
+                format!("{key} = \"{value}\" is not supported by this build: allowed {allowed}"),
+            )
+        }
+        ParamError::BoxTooSmall {
+            axis,
+            length,
+            support,
+        } => {
+            let a = axis as usize % 3;
+            let need = (3.0 * support / spec.config.dx as f64).ceil();
+            let min_len = crate::number::short(3.0 * support);
+            src.bad(
+                &format!("box.n[{a}]"),
+                format!(
+                    "box.n[{a}] = {} (length {}) is smaller than the kernel needs: \
+                     allowed box.n[{a}] * box.dx >= 3 * kernel.support = {min_len}, i.e. box.n[{a}] >= {}",
+                    spec.lattice.n[a],
+                    crate::number::num(length),
+                    crate::number::num(need),
+                ),
+            )
+        }
+    }
 }

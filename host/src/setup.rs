@@ -169,7 +169,7 @@ pub fn resolve_within(spec: &mut Spec, src: &Source, limit: u64) -> Result<Sizes
                     "time.dt_fraction = {f} of the binding {} limit {} gives dt = {}: allowed a finite dt > 0 (give time.dt instead)",
                     binding.0,
                     binding.1,
-                    crate::render::real(dt)
+                    crate::number::real(dt)
                 ),
             ));
         }
@@ -194,7 +194,7 @@ pub fn check_dt(spec: &Spec, src: &Source, limits: &Limits, force: bool) -> Resu
             format!(
                 "{} = {} is above the binding {name} time-step limit {lim:.6e}: allowed time.dt <= {lim:.6e} (or run with --force)",
                 file_key("dt", spec),
-                crate::render::real(dt)
+                crate::number::real(dt)
             ),
         ));
     }

@@ -350,7 +350,7 @@ pub fn report(
                 };
                 warnings.push(format!(
                     "time.dt = {} is {where_} of the {} limit ({}: bounded up to {} x = {:.4e}; {}): {fix}",
-                    crate::render::real(dt),
+                    crate::number::real(dt),
                     r.limit,
                     e.case(),
                     num(e.bounded_up_to),

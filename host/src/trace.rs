@@ -69,7 +69,7 @@ pub fn log_time_scale(dt: Real, last_step: u64) -> Result<f64, String> {
         let most = (limit / (dt * s)).floor();
         return Err(format!(
             "steps = {last_step} with time.dt = {}: the trace's log time (u64 ticks, at least one per step, {s:e} per time unit) cannot reach step {last_step}: allowed steps <= {most:e}",
-            crate::render::real(dt as Real)
+            crate::number::real(dt as Real)
         ));
     }
     Ok(s)
@@ -254,7 +254,7 @@ impl Trace {
         );
         m.insert("log_time_per_time_unit".into(), format!("{ticks:e}"));
         m.insert("first_step".into(), meta.first_step.to_string());
-        m.insert("dt".into(), crate::render::real(meta.dt));
+        m.insert("dt".into(), crate::number::real(meta.dt));
         m.insert("precision".into(), format!("f{}", 8 * size_of::<Real>()));
         if let Some(r) = &meta.resumed_from {
             m.insert("resumed_from".into(), r.clone());

@@ -189,7 +189,7 @@ fn check_reports_binding_limit_and_warns_near_it() {
     assert_eq!(params.limits(0.0, 0.0).viscous, 0.025);
     let out = ok(d.path(), &["check", "golden", "--trial-steps", "1"]);
     assert!(out.contains("binding    sound"), "{out}");
-    let dt = sdpd_cli::render::real(p.config.dt);
+    let dt = sdpd_cli::number::real(p.config.dt);
     assert!(
         out.contains(&format!("warning    time.dt = {dt} is within 20%")),
         "{out}"

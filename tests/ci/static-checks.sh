@@ -19,9 +19,8 @@ if [ -n "$fma$flags" ]; then
   echo "$fma$flags"
   exit 1
 fi
-# No import loops among the modules of the core (a hard check). The host's loops
-# are only reported for now (report-only mode: they do not fail this script) until
-# the host's application layer is split out; then drop `--report`.
-bash tests/ci/import-loops.sh core/src
-bash tests/ci/import-loops.sh --report host/src
+# No import loops among the modules of the core or of the host (a hard check):
+# each crate's modules form layers, from the number formatting and the scene key
+# table at the bottom to the command line at the top.
+bash tests/ci/import-loops.sh core/src host/src
 echo "static checks passed"

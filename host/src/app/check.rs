@@ -69,7 +69,7 @@ pub fn cmd_check(a: &CheckArgs) -> Result<()> {
         "box        {} x {}{nz} sites, dx = {}, {}D, {} cells",
         l.n[0],
         l.n[1],
-        crate::render::real(l.dx),
+        crate::number::real(l.dx),
         c.dim,
         sizes.cells
     );
@@ -79,7 +79,7 @@ pub fn cmd_check(a: &CheckArgs) -> Result<()> {
     };
     println!(
         "time step  {} ({rule}), {} steps, simulated time {:.6e}",
-        crate::render::real(dt),
+        crate::number::real(dt),
         spec.steps,
         spec.steps as f64 * dt as f64
     );
@@ -127,7 +127,7 @@ pub fn cmd_check(a: &CheckArgs) -> Result<()> {
     } else if dt > 0.8 * blim {
         warnings.push(format!(
             "time.dt = {} is within 20% of the binding {bname} limit {}",
-            crate::render::real(dt),
+            crate::number::real(dt),
             fmt_limit(blim)
         ));
     }
