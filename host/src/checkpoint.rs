@@ -43,7 +43,8 @@ fn fnv(bytes: &[u8]) -> u64 {
 /// A checkpoint read back.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Checkpoint {
-    /// Physics hash of the scene.
+    /// Physics hash of the scene ([`crate::identity::physics_hash`]; in checkpoints
+    /// of earlier versions [`crate::render::legacy_physics_hash`]).
     pub scene_hash: u64,
     /// Step of the state.
     pub step: u64,

@@ -9,6 +9,7 @@ pub mod checkpoint;
 pub mod cli;
 pub mod error;
 pub mod export;
+pub mod identity;
 pub mod inspect;
 pub mod keys;
 pub mod lock;

@@ -1,5 +1,5 @@
-//! Printing a [`Spec`] back as a complete, commented scene file, and the hash of
-//! its physics. Numbers are written so they parse back to the same bits
+//! Printing a [`Spec`] back as a complete, commented scene file, and the legacy
+//! hash of its physics text. Numbers are written so they parse back to the same bits
 //! ([`crate::number::real`]).
 
 use crate::number::real;
@@ -266,8 +266,24 @@ pub fn physics_text(spec: &Spec) -> String {
     render(spec, true)
 }
 
-/// Hash of the physics of a scene: FNV-1a of [`physics_text`]. Two scenes with the
-/// same hash build the same simulation.
-pub fn physics_hash(spec: &Spec) -> u64 {
+/// The legacy physics hash: FNV-1a of [`physics_text`], what checkpoints recorded
+/// before [`crate::identity::physics_hash`]. `sdpd resume` accepts a checkpoint
+/// holding either; traces keep this one as their `scene_hash`, the key that joins
+/// the segments of one run ([`crate::analyze::data::join_segments`]), so segments
+/// written before and after the change still join.
+pub fn legacy_physics_hash(spec: &Spec) -> u64 {
     sdpd::hash::fnv1a(0xcbf2_9ce4_8422_2325, physics_text(spec).as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Traces of every version carry this hash of the default scene: changing the
+    /// physics text would stop segments written before the change from joining.
+    #[test]
+    fn legacy_hash_is_unchanged() {
+        let spec = Spec::from_preset(sdpd::preset::find("default").unwrap());
+        assert_eq!(legacy_physics_hash(&spec), 0x4df0_6f70_aa5c_571e);
+    }
 }

@@ -115,8 +115,6 @@ pub struct Job<'s> {
     pub spec: &'s Spec,
     /// Resolved scene file (stored in the trace and the checkpoints).
     pub scene_toml: &'s str,
-    /// Physics hash.
-    pub scene_hash: u64,
     /// Step to stop at.
     pub until: u64,
     /// Checkpoint resumed from.
@@ -221,7 +219,7 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
     let meta = Meta {
         scene_toml: job.scene_toml.to_string(),
         name: spec.name.clone(),
-        scene_hash: job.scene_hash,
+        scene_hash: crate::render::legacy_physics_hash(spec),
         seed: spec.config.seed,
         units: spec.units.name(),
         first_step: sim.step_count(),
@@ -306,7 +304,12 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
             }
         }
         if due(o.checkpoint_every, s) && s < job.until {
-            if let Err(e) = checkpoint::save(&out.checkpoint, job.scene_toml, job.scene_hash, sim) {
+            if let Err(e) = checkpoint::save(
+                &out.checkpoint,
+                job.scene_toml,
+                crate::identity::physics_hash(job.spec),
+                sim,
+            ) {
                 fault = Some(Fault::checkpoint(e, s));
                 break;
             }
@@ -330,7 +333,12 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
     // And a checkpoint of it, unless the checkpoint's folder refused one already.
     let mut checkpoint_error = None;
     if fault.as_ref().is_none_or(|f| f.trace) {
-        match checkpoint::save(&out.checkpoint, job.scene_toml, job.scene_hash, sim) {
+        match checkpoint::save(
+            &out.checkpoint,
+            job.scene_toml,
+            crate::identity::physics_hash(job.spec),
+            sim,
+        ) {
             Ok(()) => {
                 saved = Some(last);
                 checkpoints += 1;

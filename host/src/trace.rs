@@ -82,7 +82,8 @@ pub struct Meta {
     pub scene_toml: String,
     /// Scene name.
     pub name: String,
-    /// Physics hash of the scene.
+    /// The legacy physics hash of the scene ([`crate::render::legacy_physics_hash`]):
+    /// the key that joins the segments of a run, the same in traces of every version.
     pub scene_hash: u64,
     /// Seed.
     pub seed: u64,

@@ -217,8 +217,8 @@ fn the_key_round_trips_through_printed_scenes_and_checkpoints() {
     assert_eq!(b.accuracy, accuracy::find("balanced"));
     assert_eq!(a.config, b.config);
     assert_eq!(
-        sdpd_cli::render::physics_hash(&a),
-        sdpd_cli::render::physics_hash(&b)
+        sdpd_cli::identity::physics_hash(&a),
+        sdpd_cli::identity::physics_hash(&b)
     );
     // A run stores the resolved scene with the key; resume reads it back.
     std::fs::write(d.path().join("s.toml"), bare("accurate")).unwrap();

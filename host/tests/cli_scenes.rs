@@ -4,7 +4,8 @@
 mod common;
 use common::*;
 use sdpd::preset::PRESETS;
-use sdpd_cli::render::{physics_hash, to_toml};
+use sdpd_cli::identity::physics_hash;
+use sdpd_cli::render::to_toml;
 use sdpd_cli::scenefile::{self, Spec};
 
 #[test]

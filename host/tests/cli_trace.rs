@@ -227,7 +227,7 @@ fn trace_holds_the_checkpointed_state_and_its_observables() {
     assert_eq!(stored.config, spec.config);
     assert_eq!(
         meta["scene_hash"],
-        format!("0x{:016x}", sdpd_cli::render::physics_hash(&spec))
+        format!("0x{:016x}", sdpd_cli::render::legacy_physics_hash(&spec))
     );
     assert_eq!(meta["sdpd_version"], sdpd::VERSION);
     assert_eq!(meta["seed"], "20161");

@@ -78,8 +78,11 @@ pub struct TraceData {
     /// The length of every bond of every chain in each `/chains` frame, frames in
     /// step order (the step from the frame's log time), bonds chain by chain.
     pub bond_frames: Vec<(u64, Vec<f64>)>,
-    /// The physics hash of the scene (`scene_hash` metadata), which a resumed run
-    /// shares with the run it continues.
+    /// The legacy physics hash of the scene (`scene_hash` metadata,
+    /// [`crate::render::legacy_physics_hash`]), which a resumed run shares with the
+    /// run it continues. Traces keep the legacy hash (checkpoints moved to
+    /// [`crate::identity::physics_hash`]) so that segments written by any version
+    /// join.
     pub scene_hash: String,
 }
 

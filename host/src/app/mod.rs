@@ -8,7 +8,7 @@ pub mod check;
 pub mod resume;
 
 use crate::error::{Failure, InputContext, Result};
-use crate::render::{physics_hash, to_toml};
+use crate::render::to_toml;
 use crate::run::{self, Job, Outputs, checkpoint_for, default_trace};
 use crate::scenefile::{self, Source, Spec, parse_set};
 use crate::setup;
@@ -273,7 +273,6 @@ pub fn run_new(
     let job = Job {
         spec,
         scene_toml: &toml,
-        scene_hash: physics_hash(spec),
         until: spec.steps,
         resumed_from: None,
         threads,

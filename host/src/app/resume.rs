@@ -4,7 +4,8 @@
 use super::{ExecArgs, OutArgs, load, warn_build};
 use crate::checkpoint;
 use crate::error::{Failure, Result};
-use crate::render::{physics_hash, to_toml};
+use crate::identity::physics_hash;
+use crate::render::{legacy_physics_hash, to_toml};
 use crate::run::{self, Job};
 use crate::scenefile::{self, DtRule};
 use crate::setup::{self, bytes, memory_needed};
@@ -43,8 +44,10 @@ pub fn cmd_resume(a: &ResumeArgs) -> Result<()> {
         )));
     }
     warn_build(&spec);
+    // Checkpoints written before the hash of the configuration's bits hold the hash
+    // of the physics text: either identifies the scene.
     let hash = physics_hash(&spec);
-    if hash != ck.scene_hash {
+    if hash != ck.scene_hash && legacy_physics_hash(&spec) != ck.scene_hash {
         return Err(Failure::input(format!(
             "checkpoint {name}: its scene hashes to 0x{hash:016x}, not the recorded 0x{:016x}: allowed an intact checkpoint",
             ck.scene_hash
@@ -98,7 +101,6 @@ pub fn cmd_resume(a: &ResumeArgs) -> Result<()> {
     let job = Job {
         spec: &resumed,
         scene_toml: &toml,
-        scene_hash: hash,
         until,
         resumed_from: Some(format!("{name} at step {}", ck.step)),
         threads: runner,
