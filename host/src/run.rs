@@ -9,7 +9,7 @@ use crate::error::{Code, Failure, Result};
 use crate::number::real;
 use crate::progress::Progress;
 use crate::scenefile::Spec;
-use crate::trace::{End, Meta, Trace, probe_writable};
+use crate::trace::{End, Meta, Topic, Trace, probe_writable};
 use sdpd::{Real, Sim, StepError};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -448,8 +448,8 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
         println!(
             "trace {}: {} frames, {} observations",
             path.display(),
-            counts[0],
-            counts[2]
+            counts[Topic::Particles.index()],
+            counts[Topic::Observables.index()]
         );
         println!(
             "checkpoint {} at step {last} ({checkpoints} written)",

@@ -428,7 +428,7 @@ fn bond_statistics_and_kind_temperatures_agree_with_the_trace() {
         let m: f64 = data
             .obs
             .iter()
-            .map(|o| o.kind_temperature.as_ref().unwrap()[k])
+            .map(|o| o.kind_temperature[k])
             .sum::<f64>()
             / n;
         assert!((f(&kt[k]["value"]) / m - 1.0).abs() < 1e-12);

@@ -3,64 +3,12 @@
 
 use crate::error::{Failure, InputContext, Result};
 use crate::scenefile::{self, Spec};
-use serde::Deserialize;
 use std::path::Path;
 
-/// One `/observables` message (the fields `analyze` reads).
-#[derive(Clone, Debug, Deserialize)]
-pub struct Obs {
-    /// Step.
-    pub step: u64,
-    /// Simulation time.
-    pub time: f64,
-    /// `Rg^2` per chain.
-    pub rg2: Vec<f64>,
-    /// `Re^2` per chain.
-    pub re2: Vec<f64>,
-    /// Largest `r / R0` of any bond.
-    #[serde(default)]
-    pub max_bond_stretch: f64,
-    /// Kinetic temperature of each kind (traces written since it was added).
-    #[serde(default)]
-    pub kind_temperature: Option<Vec<f64>>,
-    /// Centre of mass per chain.
-    #[serde(default)]
-    pub com: Option<Vec<[f64; 3]>>,
-    /// Rouse modes per chain.
-    #[serde(default)]
-    pub rouse: Option<Vec<Vec<[f64; 3]>>>,
-    /// Wave numbers.
-    #[serde(default)]
-    pub k: Option<Vec<f64>>,
-    /// `S(k)` per chain.
-    #[serde(default)]
-    pub sk: Option<Vec<Vec<f64>>>,
-}
-
-/// One `/profiles` message.
-#[derive(Clone, Debug, Deserialize)]
-pub struct Prof {
-    /// Step.
-    pub step: u64,
-    /// Slab centres.
-    pub y: Vec<f64>,
-    /// Mean `v_x` per slab.
-    pub vx: Vec<f64>,
-    /// Number density `density[kind][slab]`.
-    pub density: Vec<Vec<f64>>,
-    /// Shear stress per slab.
-    #[serde(default)]
-    pub tau_xy: Option<Vec<f64>>,
-    /// `N1` per slab.
-    #[serde(default)]
-    pub n1: Option<Vec<f64>>,
-    /// `N2` per slab.
-    #[serde(default)]
-    pub n2: Option<Vec<f64>>,
-    /// `[sigma_xx, sigma_yy, sigma_zz]` per slab.
-    #[serde(default)]
-    pub sigma_diag: Option<Vec<[f64; 3]>>,
-}
+/// One `/observables` message, as the trace writes it.
+pub type Obs = crate::trace::Observables;
+/// One `/profiles` message, as the trace writes it.
+pub type Prof = crate::trace::Profiles;
 
 /// A trace read for analysis.
 #[derive(Clone, Debug)]

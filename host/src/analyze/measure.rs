@@ -2,6 +2,7 @@
 
 use super::data::TraceData;
 use super::estimate::{self as est, BLOCKS, Est, Line, Rheo, RpfFit};
+use crate::trace::StressColumns;
 use sdpd::BodyForce;
 use serde::Serialize;
 
@@ -214,7 +215,8 @@ pub fn measure(t: &TraceData, s: &Settings) -> TraceResult {
     };
     let temps: Vec<&Vec<f64>> = obs
         .iter()
-        .filter_map(|o| o.kind_temperature.as_ref())
+        .map(|o| &o.kind_temperature)
+        .filter(|k| !k.is_empty())
         .collect();
     let kind_temperature = if !obs.is_empty() && temps.len() == obs.len() {
         let nk = temps[0].len();
@@ -498,13 +500,28 @@ fn flow(t: &TraceData, prof: &[&super::data::Prof], g: f64) -> FlowResult {
     } else {
         Vec::new()
     };
-    let col = |f: fn(&super::data::Prof) -> Option<&Vec<f64>>| {
-        columns(&prof.iter().map(|p| f(p)).collect::<Vec<_>>()).unwrap_or_default()
+    let col = |f: fn(&StressColumns) -> &Vec<f64>| {
+        columns(
+            &prof
+                .iter()
+                .map(|p| p.stress.as_ref().map(f))
+                .collect::<Vec<_>>(),
+        )
+        .unwrap_or_default()
     };
-    let tau_xy = col(|p| p.tau_xy.as_ref());
-    let n1 = col(|p| p.n1.as_ref());
-    let n2 = col(|p| p.n2.as_ref());
-    let diag: Option<Vec<&Vec<[f64; 3]>>> = prof.iter().map(|p| p.sigma_diag.as_ref()).collect();
+    let tau_xy = col(|s| &s.tau_xy);
+    let n1 = col(|s| &s.n1);
+    let n2 = col(|s| &s.n2);
+    // Traces written before sigma_diag was added hold the other columns only.
+    let diag: Option<Vec<&Vec<[f64; 3]>>> = prof
+        .iter()
+        .map(|p| {
+            p.stress
+                .as_ref()
+                .map(|s| &s.sigma_diag)
+                .filter(|d| !d.is_empty())
+        })
+        .collect();
     let mut sigma_diag: [Vec<Est>; 3] = Default::default();
     if let Some(d) = diag {
         let dims = cfg.dim as usize;
