@@ -425,12 +425,7 @@ fn bond_statistics_and_kind_temperatures_agree_with_the_trace() {
     assert_eq!(kt.len(), 2);
     for k in 0..2 {
         let n = data.obs.len() as f64;
-        let m: f64 = data
-            .obs
-            .iter()
-            .map(|o| o.kind_temperature[k])
-            .sum::<f64>()
-            / n;
+        let m: f64 = data.obs.iter().map(|o| o.kind_temperature[k]).sum::<f64>() / n;
         assert!((f(&kt[k]["value"]) / m - 1.0).abs() < 1e-12);
     }
 }
