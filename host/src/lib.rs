@@ -4,13 +4,16 @@
 
 pub mod accuracy;
 pub mod analyze;
+pub mod app;
 pub mod checkpoint;
 pub mod cli;
 pub mod error;
 pub mod export;
+pub mod identity;
 pub mod inspect;
 pub mod keys;
 pub mod lock;
+pub mod number;
 pub mod parallel;
 pub mod pool;
 pub mod progress;

@@ -6,10 +6,10 @@
 
 use crate::checkpoint;
 use crate::error::{Code, Failure, Result};
+use crate::number::real;
 use crate::progress::Progress;
-use crate::render::real;
 use crate::scenefile::Spec;
-use crate::trace::{End, Meta, Trace, probe_writable};
+use crate::trace::{End, Meta, Topic, Trace, probe_writable};
 use sdpd::{Real, Sim, StepError};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -115,8 +115,6 @@ pub struct Job<'s> {
     pub spec: &'s Spec,
     /// Resolved scene file (stored in the trace and the checkpoints).
     pub scene_toml: &'s str,
-    /// Physics hash.
-    pub scene_hash: u64,
     /// Step to stop at.
     pub until: u64,
     /// Checkpoint resumed from.
@@ -221,7 +219,7 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
     let meta = Meta {
         scene_toml: job.scene_toml.to_string(),
         name: spec.name.clone(),
-        scene_hash: job.scene_hash,
+        scene_hash: crate::render::legacy_physics_hash(spec),
         seed: spec.config.seed,
         units: spec.units.name(),
         first_step: sim.step_count(),
@@ -306,7 +304,12 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
             }
         }
         if due(o.checkpoint_every, s) && s < job.until {
-            if let Err(e) = checkpoint::save(&out.checkpoint, job.scene_toml, job.scene_hash, sim) {
+            if let Err(e) = checkpoint::save(
+                &out.checkpoint,
+                job.scene_toml,
+                crate::identity::physics_hash(job.spec),
+                sim,
+            ) {
                 fault = Some(Fault::checkpoint(e, s));
                 break;
             }
@@ -330,7 +333,12 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
     // And a checkpoint of it, unless the checkpoint's folder refused one already.
     let mut checkpoint_error = None;
     if fault.as_ref().is_none_or(|f| f.trace) {
-        match checkpoint::save(&out.checkpoint, job.scene_toml, job.scene_hash, sim) {
+        match checkpoint::save(
+            &out.checkpoint,
+            job.scene_toml,
+            crate::identity::physics_hash(job.spec),
+            sim,
+        ) {
             Ok(()) => {
                 saved = Some(last);
                 checkpoints += 1;
@@ -440,8 +448,8 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
         println!(
             "trace {}: {} frames, {} observations",
             path.display(),
-            counts[0],
-            counts[2]
+            counts[Topic::Particles.index()],
+            counts[Topic::Observables.index()]
         );
         println!(
             "checkpoint {} at step {last} ({checkpoints} written)",
@@ -450,8 +458,8 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
         if let (Some(mean), Some(err)) = (temperature.mean(), temperature.error()) {
             println!(
                 "kinetic temperature {} +- {} (mean of {} observations, block-averaged error; set kT = {})",
-                crate::render::short(mean),
-                crate::render::short(format!("{err:.1e}").parse().unwrap_or(err)),
+                crate::number::short(mean),
+                crate::number::short(format!("{err:.1e}").parse().unwrap_or(err)),
                 temperature.count(),
                 real(spec.config.kt)
             );

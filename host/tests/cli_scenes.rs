@@ -4,7 +4,8 @@
 mod common;
 use common::*;
 use sdpd::preset::PRESETS;
-use sdpd_cli::render::{physics_hash, to_toml};
+use sdpd_cli::identity::physics_hash;
+use sdpd_cli::render::to_toml;
 use sdpd_cli::scenefile::{self, Spec};
 
 #[test]
@@ -189,7 +190,7 @@ fn check_reports_binding_limit_and_warns_near_it() {
     assert_eq!(params.limits(0.0, 0.0).viscous, 0.025);
     let out = ok(d.path(), &["check", "golden", "--trial-steps", "1"]);
     assert!(out.contains("binding    sound"), "{out}");
-    let dt = sdpd_cli::render::real(p.config.dt);
+    let dt = sdpd_cli::number::real(p.config.dt);
     assert!(
         out.contains(&format!("warning    time.dt = {dt} is within 20%")),
         "{out}"
