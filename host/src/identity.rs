@@ -76,6 +76,20 @@ pub fn physics_hash(spec: &Spec) -> u64 {
     h.real(c.dt);
     h.real(c.lambda);
     h.int(c.seed);
+    // Walls and shear count only when present, so the hash of a scene without
+    // them is what it was before they existed.
+    if let Some(w) = c.walls {
+        h.name("walls");
+        h.int(w.kind as u64);
+        for x in [w.lo, w.hi, w.u_lo, w.u_hi] {
+            h.real(x);
+        }
+        h.int(w.extrapolate as u64);
+    }
+    if let Some(le) = c.shear {
+        h.name("lees-edwards");
+        h.real(le.gamma_dot);
+    }
     for n in l.n {
         h.int(n as u64);
     }
@@ -106,13 +120,24 @@ mod tests {
         s.steps += 1;
         s.output.frames_every += 1;
         assert_eq!(physics_hash(&s), h);
-        let changes: [fn(&mut Spec); 6] = [
+        let changes: [fn(&mut Spec); 8] = [
             |s| s.config.seed += 1,
             |s| s.config.dt *= 2.0,
             |s| s.config.eos.gamma += 1.0,
             |s| s.lattice.jitter = 0.25,
             |s| s.lattice.beads += 1,
             |s| s.config.masses[0] *= 2.0,
+            |s| {
+                s.config.walls = Some(sdpd::Walls {
+                    kind: 1,
+                    lo: 3.0,
+                    hi: 61.0,
+                    u_lo: 0.0,
+                    u_hi: 0.0,
+                    extrapolate: false,
+                })
+            },
+            |s| s.config.shear = Some(sdpd::LeesEdwards { gamma_dot: 0.01 }),
         ];
         for f in changes {
             let mut s = base.clone();
