@@ -187,6 +187,10 @@ while IFS= read -r f; do
     *.mcap) pyread "$f" >/dev/null ;;
     *.mcap.part) "$sdpd" recover "$f" -o "$f.check.mcap" >/dev/null; pyread "$f.check.mcap" >/dev/null; rm "$f.check.mcap" ;;
     *.ckpt | *.ckpt.prev) ;;
+    # A kill -9, or a folder made read-only, in the middle of a checkpoint write
+    # leaves its temporary (the last checkpoint is intact beside it): a timing
+    # matter, so allowed only where the test does that.
+    ./c/x.ckpt.tmp | ./ro/ck/c.ckpt.tmp) ;;
     *) fail "unexpected file left behind: $f" ;;
   esac
 done < <(find . -type f | sort)
