@@ -13,7 +13,9 @@
 //! channel flows. Units are those of the simulation (lengths in `dx`, `rho` a mass
 //! density, `eta` a dynamic viscosity, `g` an acceleration).
 
-use crate::params::{BodyForce, Params};
+use crate::kernel::Kernel;
+use crate::noise::NoiseVariant;
+use crate::params::{BodyForce, Config, Params};
 use crate::{Real, math};
 
 /// The Newtonian reverse-Poiseuille profile at `y` (`0 <= y <= L`) for viscosity
@@ -224,4 +226,54 @@ pub fn rpf_kappa(p: f64, vc: f64, rho_g: f64, q: f64) -> f64 {
 /// ```
 pub fn finite_box(d_l: f64, kt: f64, eta: f64, l: f64) -> f64 {
     d_l + 2.837297 * kt / (6.0 * core::f64::consts::PI * eta * l)
+}
+
+/// The viscosity a slow shear flow `v_x(y)` sees on a square (2D) or cubic (3D)
+/// lattice of spacing `dx` at rest (kT = 0, where the lattice stays intact): the
+/// lattice sum of the scene's friction form in place of its continuum value `eta`.
+/// The force on a particle is `eta_eff v''/d` with, over the lattice neighbours
+/// (`x, y` the offset, `F` the kernel's `-W'/r`, `d` the lattice's summation
+/// density),
+///
+/// ```text
+/// Morris (paper, full)  eta_eff = eta sum F y^2 / d
+/// espanol-revenga       eta_eff = (a/2) sum F (1 + x^2/r^2) y^2 / d,  a = 2 eta (D+2)/(D+3)
+/// central               eta_eff = (D+2) eta sum F x^2 y^2 / r^2 / d
+/// ```
+///
+/// which all tend to `eta` in the continuum; on the lattice they differ from it by
+/// +1.5% to -8% (central is the most anisotropic).
+///
+/// ```
+/// let cfg = sdpd::Config::reduced(9); // espanol-revenga, Lucy h = 2.7, dx = 1
+/// let e = sdpd::analytic::lattice_viscosity(&cfg) / cfg.eta;
+/// assert!((e - 1.0).abs() < 0.02, "{e}");
+/// ```
+pub fn lattice_viscosity(cfg: &Config) -> Real {
+    let k = Kernel::new(cfg.kernel, cfg.support, cfg.dim);
+    let (dim, eta) = (cfg.dim as Real, cfg.eta);
+    let reach = (cfg.support / cfg.dx) as i32 + 1;
+    let zr = if cfg.dim == 3 { -reach..=reach } else { 0..=0 };
+    let (mut d, mut s_y, mut s_xy) = (0.0, 0.0, 0.0);
+    for x in -reach..=reach {
+        for y in -reach..=reach {
+            for z in zr.clone() {
+                let r2 = (x * x + y * y + z * z) as Real * cfg.dx * cfg.dx;
+                let r = math::sqrt(r2);
+                d += k.w(r);
+                if r2 > 0.0 {
+                    let (x2, y2) = ((x * x) as Real, (y * y) as Real);
+                    let dx2 = cfg.dx * cfg.dx;
+                    s_y += k.f(r) * y2 * dx2;
+                    s_xy += k.f(r) * x2 * y2 * dx2 * dx2 / r2;
+                }
+            }
+        }
+    }
+    // d is the lattice's number density; the sums are per unit volume with it.
+    match cfg.noise {
+        NoiseVariant::Paper | NoiseVariant::Full => eta * s_y / d,
+        NoiseVariant::EspanolRevenga => eta * (dim + 2.0) / (dim + 3.0) * (s_y + s_xy) / d,
+        NoiseVariant::Central => (dim + 2.0) * eta * s_xy / d,
+    }
 }

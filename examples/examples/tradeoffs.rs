@@ -203,34 +203,6 @@ fn cost(row: &Row, long: bool) -> Cost {
     }
 }
 
-/// The lattice-sum effective viscosity of a friction form (tests/tests/flow.rs).
-fn lattice_viscosity(cfg: &Config) -> f64 {
-    let k = Kernel::new(cfg.kernel, cfg.support, cfg.dim);
-    let (dim, eta) = (cfg.dim as f64, cfg.eta as f64);
-    let zr = if cfg.dim == 3 { -4..=4 } else { 0..=0 };
-    let (mut d, mut s_y, mut s_xy) = (0.0, 0.0, 0.0);
-    for x in -4i32..=4 {
-        for y in -4i32..=4 {
-            for z in zr.clone() {
-                let r2 = (x * x + y * y + z * z) as f64;
-                let r = r2.sqrt();
-                d += k.w(r as Real) as f64;
-                if r2 > 0.0 {
-                    let (x2, y2) = ((x * x) as f64, (y * y) as f64);
-                    let f = k.f(r as Real) as f64;
-                    s_y += f * y2;
-                    s_xy += f * x2 * y2 / r2;
-                }
-            }
-        }
-    }
-    match cfg.noise {
-        NoiseVariant::Paper | NoiseVariant::Full => eta * s_y / d,
-        NoiseVariant::EspanolRevenga => eta * (dim + 2.0) / (dim + 3.0) * (s_y + s_xy) / d,
-        NoiseVariant::Central => (dim + 2.0) * eta * s_xy / d,
-    }
-}
-
 fn rel_l2(got: &[f64], want: &[f64]) -> f64 {
     let (mut num, mut den) = (0.0, 0.0);
     for (g, w) in got.iter().zip(want) {
@@ -268,7 +240,7 @@ fn rpf(row: &Row, kt: Real, long: bool) -> (f64, f64, f64) {
     let dt = cfg.dt as f64;
     let scale = if long { 5.0 } else { 1.0 };
     let mut slabs = vec![Slab::default(); LY as usize];
-    let eta_eff = lattice_viscosity(&cfg);
+    let eta_eff = sdpd::analytic::lattice_viscosity(&cfg) as f64;
     let want = |e: f64| -> Vec<f64> {
         (0..LY)
             .map(|k| sdpd::analytic::rpf_vx(rho, g, e as Real, l, k as Real + 0.5) as f64)

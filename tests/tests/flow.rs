@@ -27,7 +27,7 @@
 use sdpd::noise::NoiseVariant;
 use sdpd::observe::{self, Slab};
 use sdpd::{BodyForce, Config, Real};
-use sdpd_tests::{lattice_sim, lattice_viscosity, reduced_2d, solvent};
+use sdpd_tests::{lattice_sim, reduced_2d, solvent};
 
 fn check(dim: u8, noise: NoiseVariant, ly: u32) {
     let l = ly as Real;
@@ -44,7 +44,7 @@ fn check(dim: u8, noise: NoiseVariant, ly: u32) {
     cfg.body = BodyForce::ReversePoiseuille { g };
     let mut sim = lattice_sim(cfg, &solvent(n, 0.0));
     let d = observe::density(&sim).mean;
-    let eta_eff = lattice_viscosity(&cfg, noise);
+    let eta_eff = sdpd::analytic::lattice_viscosity(&cfg);
     let nu = eta_eff / cfg.eos.rho0;
     let pi = std::f64::consts::PI as Real;
     let tau1 = l * l / (4.0 * pi * pi * nu);

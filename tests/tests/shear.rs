@@ -5,12 +5,12 @@
 //!
 //! Reduced units (`eta = 5`, `rho0 = 1`, `c = 10`, Lucy `h = 2.7`), lattice spacing 1.
 //! At kT = 0 the lattice stays intact and the flow sees the lattice-sum viscosity
-//! `eta_eff` ([`sdpd_tests::lattice_viscosity`]).
+//! `eta_eff` ([`sdpd::analytic::lattice_viscosity`]).
 
 use sdpd::cells::Shearing;
 use sdpd::observe::{self, Slab, StressSlab};
 use sdpd::{Config, LeesEdwards, Real, Sim, Vec3};
-use sdpd_tests::{lattice_sim, lattice_viscosity, reduced_2d, solvent};
+use sdpd_tests::{lattice_sim, reduced_2d, solvent};
 
 /// Every pair within the support, by brute force over the sliding images.
 fn brute(sim: &Sim<'_>, sh: &Shearing) -> Vec<(usize, usize, Vec3)> {
@@ -92,7 +92,7 @@ fn shear_flow_starts_up_as_its_series_and_becomes_linear_with_stress_eta_gamma_d
     // The images slide at gamma_dot Ly = 0.2 (Mach 0.02).
     let gd = 0.2 / ly as Real;
     cfg.shear = Some(LeesEdwards { gamma_dot: gd });
-    let eta_eff = lattice_viscosity(&cfg, cfg.noise);
+    let eta_eff = sdpd::analytic::lattice_viscosity(&cfg);
     let mut sim = lattice_sim(cfg, &solvent([lx, ly, 1], 0.0));
     let l = ly as f64;
     let nu = eta_eff as f64 / cfg.eos.rho0 as f64;

@@ -7,13 +7,13 @@
 //! a channel of `H` fluid rows between walls of 3 rows each (3 >= h), 9 sites along x
 //! (and z in 3D). As in the reverse-Poiseuille tests (`flow.rs`), at kT = 0 the
 //! lattice stays intact and the flow sees the lattice-sum viscosity `eta_eff`
-//! ([`sdpd_tests::lattice_viscosity`]), within 1.5% of `eta` for the
+//! ([`sdpd::analytic::lattice_viscosity`]), within 1.5% of `eta` for the
 //! espanol-revenga friction used here.
 
 use sdpd::observe::{self, Slab};
 use sdpd::scene::Lattice;
 use sdpd::{BodyForce, BuildError, Config, Params, Particle, Real, Sim, Vec3, Walls};
-use sdpd_tests::{lattice_sim, lattice_viscosity, particle_sim, reduced_2d};
+use sdpd_tests::{lattice_sim, particle_sim, reduced_2d};
 
 /// Wall rows on each side.
 const NW: u32 = 3;
@@ -92,7 +92,7 @@ fn poiseuille(dim: u8, h: u32, t_end: Real, extrapolate: bool) -> (Config, Real,
     // v_max = rho g H^2 / (8 eta) = 0.2 (Mach 0.02).
     let g = 0.2 * 8.0 * cfg.eta / (cfg.eos.rho0 * hh * hh);
     cfg.body = BodyForce::Constant(Vec3::new(g, 0.0, 0.0));
-    let eta_eff = lattice_viscosity(&cfg, cfg.noise);
+    let eta_eff = sdpd::analytic::lattice_viscosity(&cfg);
     let mut sim = lattice_sim(cfg, &lattice);
     let tau = hh * hh * cfg.eos.rho0 / (std::f64::consts::PI as Real).powi(2) / eta_eff;
     sim.run((t_end * tau / cfg.dt).round() as u64)
@@ -228,7 +228,7 @@ fn couette_profile(extrapolate: bool, slip_lo: f64, slip_hi: f64) {
     let (mut cfg, lattice) = channel(reduced_2d([9.0, 9.0]), h, [-0.1, 0.1], extrapolate);
     cfg.kt = 0.0;
     cfg.dt = 0.01;
-    let eta_eff = lattice_viscosity(&cfg, cfg.noise);
+    let eta_eff = sdpd::analytic::lattice_viscosity(&cfg);
     let mut sim = lattice_sim(cfg, &lattice);
     let tau = (h * h) as Real / (std::f64::consts::PI as Real).powi(2) / eta_eff;
     sim.run((8.0 * tau / cfg.dt) as u64).expect("stable");
