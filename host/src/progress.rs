@@ -5,6 +5,17 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::time::{Duration, Instant};
 
+/// A kinetic temperature `t` as the ratio to the set `kt` (`T/kT = 1.0021`), the
+/// same in every unit system; in scientific notation (`T = 1.3e-14`) when `kt` is
+/// zero.
+pub fn temperature_text(t: f64, kt: f64) -> String {
+    if kt > 0.0 {
+        format!("T/kT = {:.4}", t / kt)
+    } else {
+        format!("T = {t:.4e}")
+    }
+}
+
 /// Seconds between plain status lines.
 pub const PLAIN_EVERY: Duration = Duration::from_secs(5);
 
@@ -21,11 +32,13 @@ pub struct Progress {
     last: u64,
     start: Instant,
     temperature: Option<f64>,
+    kt: f64,
 }
 
 impl Progress {
     /// A reporter: quiet, a bar when stderr is a terminal, plain lines otherwise.
-    pub fn new(quiet: bool, first: u64, last: u64) -> Self {
+    /// `kt` is the set temperature the reported one is shown relative to.
+    pub fn new(quiet: bool, first: u64, last: u64, kt: f64) -> Self {
         let mode = if quiet {
             Mode::Quiet
         } else if std::io::stderr().is_terminal() {
@@ -51,6 +64,7 @@ impl Progress {
             last,
             start: Instant::now(),
             temperature: None,
+            kt,
         }
     }
 
@@ -59,11 +73,15 @@ impl Progress {
         self.temperature = Some(t);
     }
 
+    /// The latest temperature for a status line, empty before the first.
+    fn temperature_text(&self) -> String {
+        self.temperature.map_or(String::new(), |t| {
+            format!(", {}", temperature_text(t, self.kt))
+        })
+    }
+
     fn bar_message(&self, step: u64) -> String {
-        let t = self
-            .temperature
-            .map_or(String::new(), |t| format!(", T = {t:.4}"));
-        format!("{:.1} steps/s{t}", self.rate(step))
+        format!("{:.1} steps/s{}", self.rate(step), self.temperature_text())
     }
 
     /// The run reached `step`.
@@ -89,9 +107,7 @@ impl Progress {
                     } else {
                         f64::INFINITY
                     };
-                    let t = self
-                        .temperature
-                        .map_or(String::new(), |t| format!(", T = {t:.4}"));
+                    let t = self.temperature_text();
                     eprintln!(
                         "step {step}/{} ({:.1}%), {rate:.1} steps/s, ETA {eta:.0} s{t}",
                         self.last,
@@ -127,5 +143,17 @@ impl Progress {
         if let Mode::Bar(b) = &self.mode {
             b.finish_and_clear();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::temperature_text;
+
+    #[test]
+    fn temperature_is_a_ratio_in_si_units() {
+        assert_eq!(temperature_text(1.382898e-14, 1.38e-14), "T/kT = 1.0021");
+        assert_eq!(temperature_text(0.5, 1.0), "T/kT = 0.5000");
+        assert_eq!(temperature_text(2.5e-3, 0.0), "T = 2.5000e-3");
     }
 }

@@ -240,7 +240,7 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
     let ks = o.wave_numbers(&spec.config);
     let mut trace = Trace::create(&out.trace, &meta, &o, &ks)?;
     let first = sim.step_count();
-    let mut progress = Progress::new(out.quiet, first, job.until);
+    let mut progress = Progress::new(out.quiet, first, job.until, spec.config.kt as f64);
     let dt = spec.config.dt;
     let mut warned = false;
     let mut checkpoints = 0u64;
@@ -457,11 +457,8 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
         );
         if let (Some(mean), Some(err)) = (temperature.mean(), temperature.error()) {
             println!(
-                "kinetic temperature {} +- {} (mean of {} observations, block-averaged error; set kT = {})",
-                crate::number::short(mean),
-                crate::number::short(format!("{err:.1e}").parse().unwrap_or(err)),
-                temperature.count(),
-                real(spec.config.kt)
+                "{}",
+                temperature_summary(mean, err, temperature.count(), spec.config.kt as f64)
             );
         }
     }
@@ -469,4 +466,43 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
         println!("state-hash: 0x{hash:016x}");
     }
     Ok(hash)
+}
+
+/// The summary line of the time-averaged kinetic temperature `mean +- err` of
+/// `count` observations: as the ratio to the set `kt` (4 decimals, the same in
+/// every unit system), the absolute value in scientific notation beside it.
+fn temperature_summary(mean: f64, err: f64, count: u64, kt: f64) -> String {
+    let absolute = format!(
+        "T = {mean:.4e} +- {err:.1e}, mean of {count} observations, block-averaged error; set kT = {}",
+        crate::number::num(kt)
+    );
+    if kt > 0.0 {
+        format!(
+            "kinetic temperature T/kT = {:.4} +- {:.4} ({absolute})",
+            mean / kt,
+            err / kt
+        )
+    } else {
+        format!("kinetic temperature {absolute}")
+    }
+}
+
+#[cfg(test)]
+mod temperature_tests {
+    use super::temperature_summary;
+
+    #[test]
+    fn si_temperature_reads_as_a_ratio() {
+        let s = temperature_summary(1.322553e-14, 7.4e-18, 12, 1.38e-14);
+        assert_eq!(
+            s,
+            "kinetic temperature T/kT = 0.9584 +- 0.0005 (T = 1.3226e-14 +- 7.4e-18, \
+             mean of 12 observations, block-averaged error; set kT = 1.38e-14)"
+        );
+        let z = temperature_summary(2.0e-3, 1.0e-4, 3, 0.0);
+        assert!(
+            z.starts_with("kinetic temperature T = 2.0000e-3 +- 1.0e-4"),
+            "{z}"
+        );
+    }
 }

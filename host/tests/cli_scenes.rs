@@ -311,3 +311,39 @@ fn docs_list_every_key() {
         }
     }
 }
+
+/// An SI scene (kT = 1.38e-14 J) reports its kinetic temperature as the ratio to
+/// the set one, near 1, with the absolute value in scientific notation; never as
+/// `0.0000` or a row of zeros.
+#[test]
+fn si_run_reports_temperature_as_a_ratio() {
+    let d = scratch();
+    let out = ok(
+        d.path(),
+        &[
+            "run",
+            "rpf-solvent",
+            "--set",
+            "box.n=[9,9,9]",
+            "--set",
+            "output.observe_every=1",
+            "--steps",
+            "3",
+            "--out",
+            "t.mcap",
+        ],
+    );
+    let line = out
+        .lines()
+        .find(|l| l.starts_with("kinetic temperature "))
+        .unwrap_or_else(|| panic!("no temperature line in {out}"));
+    let ratio: f64 = line
+        .strip_prefix("kinetic temperature T/kT = ")
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|r| r.parse().ok())
+        .unwrap_or_else(|| panic!("no T/kT ratio in {line}"));
+    assert!((0.7..1.3).contains(&ratio), "{line}");
+    assert!(line.contains("e-14 +- "), "{line}");
+    assert!(line.contains("set kT = 1.38e-14"), "{line}");
+    assert!(!line.contains("0.0000"), "{line}");
+}

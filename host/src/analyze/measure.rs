@@ -179,6 +179,9 @@ pub struct TraceResult {
     /// observations used; `kind_temperature[0]` the solvent's in the presets),
     /// when the trace has it.
     pub kind_temperature: Option<Vec<Est>>,
+    /// `kind_temperature` over the scene's set `kT` (the same in every unit
+    /// system), when both are there and `kT > 0`.
+    pub temperature_ratio: Option<Vec<Est>>,
 }
 
 fn transpose<T: Copy>(rows: &[&Vec<T>], n: usize) -> Vec<Vec<T>> {
@@ -218,7 +221,7 @@ pub fn measure(t: &TraceData, s: &Settings) -> TraceResult {
         .map(|o| &o.kind_temperature)
         .filter(|k| !k.is_empty())
         .collect();
-    let kind_temperature = if !obs.is_empty() && temps.len() == obs.len() {
+    let kind_temperature: Option<Vec<Est>> = if !obs.is_empty() && temps.len() == obs.len() {
         let nk = temps[0].len();
         Some(
             transpose(&temps, nk)
@@ -229,6 +232,12 @@ pub fn measure(t: &TraceData, s: &Settings) -> TraceResult {
     } else {
         None
     };
+    let kt = cfg.kt as f64;
+    let temperature_ratio = kind_temperature.as_ref().filter(|_| kt > 0.0).map(|k| {
+        k.iter()
+            .map(|e| Est::new(e.value / kt, e.err / kt))
+            .collect()
+    });
     TraceResult {
         path: t.path.clone(),
         scene: spec.name.clone(),
@@ -239,6 +248,7 @@ pub fn measure(t: &TraceData, s: &Settings) -> TraceResult {
         chain,
         flow,
         kind_temperature,
+        temperature_ratio,
     }
 }
 

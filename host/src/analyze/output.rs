@@ -16,6 +16,15 @@ fn e(x: &Est) -> String {
     }
 }
 
+/// A ratio near 1 (a temperature over the set one): 4 decimals.
+fn ratio(x: &Est) -> String {
+    if x.err.is_finite() {
+        format!("{:.4} ± {:.4}", x.value, x.err)
+    } else {
+        format!("{:.4}", x.value)
+    }
+}
+
 fn oe(x: &Option<Est>) -> String {
     x.as_ref().map_or("n/a".to_string(), e)
 }
@@ -95,7 +104,20 @@ pub fn summary(r: &Report) -> String {
         }
         if let Some(k) = &t.kind_temperature {
             let list: Vec<String> = k.iter().map(e).collect();
-            let _ = writeln!(s, "  kinetic temperature by kind: {}", list.join(", "));
+            match &t.temperature_ratio {
+                Some(r) => {
+                    let ratios: Vec<String> = r.iter().map(ratio).collect();
+                    let _ = writeln!(
+                        s,
+                        "  kinetic temperature by kind: T/kT = {} (T = {})",
+                        ratios.join(", "),
+                        list.join(", ")
+                    );
+                }
+                None => {
+                    let _ = writeln!(s, "  kinetic temperature by kind: {}", list.join(", "));
+                }
+            }
         }
         if let Some(f) = &t.flow {
             flow_summary(&mut s, f);
