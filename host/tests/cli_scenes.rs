@@ -347,3 +347,30 @@ fn si_run_reports_temperature_as_a_ratio() {
     assert!(line.contains("set kT = 1.38e-14"), "{line}");
     assert!(!line.contains("0.0000"), "{line}");
 }
+
+/// Near the binding viscous limit `check` says what `time.lambda` means for the
+/// temperature (docs/model.md section 6.3): `lambda = 1` runs cold at the paper's
+/// step, `lambda = 0.5` (the presets) has no resolved bias.
+#[test]
+fn check_says_what_lambda_means_for_the_temperature() {
+    let d = scratch();
+    let warning = |extra: &[&str]| {
+        let mut a = vec!["check", "rpf-solvent", "--trial-steps", "0"];
+        a.extend_from_slice(extra);
+        let out = ok(d.path(), &a);
+        out.lines()
+            .find(|l| l.contains("within 20% of the binding viscous limit"))
+            .unwrap_or_else(|| panic!("no viscous warning in {out}"))
+            .to_string()
+    };
+    let one = warning(&["--set", "time.lambda=1"]);
+    assert!(
+        one.contains("; lambda = 1: expect T/kT_set ~0.84 at this dt (0.850 measured at the viscous limit, docs/model.md 6.3); lambda = 0.5 removes the bias"),
+        "{one}"
+    );
+    let half = warning(&[]);
+    assert!(
+        half.contains("; lambda = 0.5: no resolved temperature bias up to twice the viscous limit (docs/model.md 6.3)"),
+        "{half}"
+    );
+}

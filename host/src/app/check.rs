@@ -29,6 +29,38 @@ fn fmt_limit(x: Real) -> String {
     }
 }
 
+/// What `time.lambda` means for the kinetic temperature at `ratio = dt / viscous
+/// limit`, from the measurements of docs/model.md section 6.3: `lambda = 1` runs
+/// cold, about `T/T_set = 1 - 1.3 nu dt/dx^2 = 1 - 0.1625 ratio` (0.850 measured at
+/// the viscous limit); `lambda = 0.5` has no resolved bias up to twice the viscous
+/// limit and runs 2.5% hot at four times it.
+pub fn lambda_note(lambda: f64, ratio: f64) -> String {
+    const SOURCE: &str = "docs/model.md 6.3";
+    if lambda == 0.5 {
+        return if ratio <= 2.0 {
+            format!(
+                "lambda = 0.5: no resolved temperature bias up to twice the viscous limit ({SOURCE})"
+            )
+        } else {
+            format!(
+                "lambda = 0.5: dt is {ratio:.2} times the viscous limit; expect T/kT_set above 1 (1.025 measured at 4 times it, {SOURCE})"
+            )
+        };
+    }
+    let expect = crate::error::fmax(1.0 - 0.1625 * ratio, 0.0);
+    let measured = "0.850 measured at the viscous limit";
+    if lambda == 1.0 {
+        format!(
+            "lambda = 1: expect T/kT_set ~{expect:.2} at this dt ({measured}, {SOURCE}); lambda = 0.5 removes the bias"
+        )
+    } else {
+        format!(
+            "lambda = {}: the temperature bias is measured only for lambda = 1 (T/kT_set ~{expect:.2} at this dt, {measured}) and 0.5 (none), {SOURCE}; lambda = 0.5 removes it",
+            crate::number::num(lambda)
+        )
+    }
+}
+
 /// Run `sdpd check`.
 pub fn cmd_check(a: &CheckArgs) -> Result<()> {
     let sets = a.scene_args.sets(None)?;
@@ -117,16 +149,26 @@ pub fn cmd_check(a: &CheckArgs) -> Result<()> {
         bytes(sizes.bytes() as u128)
     );
     let mut warnings = Vec::new();
+    // What the predictor weight means for the temperature at this step (only
+    // when there is a temperature to bias).
+    let bias = if c.kt > 0.0 && limits.viscous.is_finite() && limits.viscous > 0.0 {
+        format!(
+            "; {}",
+            lambda_note(c.lambda as f64, dt as f64 / limits.viscous as f64)
+        )
+    } else {
+        String::new()
+    };
     if dt > blim {
         if !a.scene_args.force {
             setup::check_dt(&spec, &src, &limits, false)?;
         }
         warnings.push(format!(
-            "time.dt is above the binding {bname} limit (--force)"
+            "time.dt is above the binding {bname} limit (--force){bias}"
         ));
     } else if dt > 0.8 * blim {
         warnings.push(format!(
-            "time.dt = {} is within 20% of the binding {bname} limit {}",
+            "time.dt = {} is within 20% of the binding {bname} limit {}{bias}",
             crate::number::real(dt),
             fmt_limit(blim)
         ));
@@ -180,4 +222,27 @@ pub fn cmd_check(a: &CheckArgs) -> Result<()> {
     }
     println!("ok");
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::lambda_note;
+
+    #[test]
+    fn lambda_note_quotes_the_measured_bias() {
+        let one = lambda_note(1.0, 1.0);
+        assert!(
+            one.starts_with("lambda = 1: expect T/kT_set ~0.84 at this dt"),
+            "{one}"
+        );
+        assert!(
+            one.contains("0.850") && one.contains("lambda = 0.5 removes"),
+            "{one}"
+        );
+        assert!(lambda_note(1.0, 0.25).contains("~0.96"));
+        let half = lambda_note(0.5, 1.0);
+        assert!(half.contains("no resolved temperature bias"), "{half}");
+        assert!(lambda_note(0.5, 4.0).contains("1.025"));
+        assert!(lambda_note(0.8, 1.0).contains("lambda = 0.8: the temperature bias"));
+    }
 }
