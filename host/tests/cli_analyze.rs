@@ -355,6 +355,19 @@ fn a_tiny_sweep_runs_every_length_and_seed_and_fits_the_exponents() {
     assert!((f(&r["scaling"]["nu_rg"]["value"]) - want).abs() < 1e-12);
     // The seeds differ, so the runs do.
     assert_ne!(per[0], per[1]);
+    // The caveats: an exponent outside [0.25, 1] is named under `warnings`.
+    let warnings: Vec<&str> = r["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w.as_str().unwrap())
+        .collect();
+    let nu = f(&r["scaling"]["nu_rg"]["value"]);
+    assert_eq!(
+        !(0.25..=1.0).contains(&nu),
+        warnings.iter().any(|w| w.starts_with("nu(Rg) = ")),
+        "nu(Rg) = {nu}: {warnings:?}"
+    );
 }
 
 /// [`CHAIN`] with frames every 10 steps, so that the bond lengths are measured.

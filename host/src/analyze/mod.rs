@@ -2,9 +2,11 @@
 //!
 //! [`data`] reads traces, [`estimate`] holds the estimators on plain time series,
 //! [`measure`] applies them to one trace and combines traces by chain length,
-//! [`output`] prints the summary, JSON, CSV tables and SVG plots, and [`sweep`]
-//! runs a scene over chain lengths and seeds.
+//! [`caveats`] warns where a number is not to be read as a result, [`output`]
+//! prints the summary, JSON, CSV tables and SVG plots, and [`sweep`] runs a scene
+//! over chain lengths and seeds.
 
+pub mod caveats;
 pub mod data;
 pub mod estimate;
 pub mod measure;
@@ -62,6 +64,9 @@ pub struct Report {
     pub groups: Vec<Group>,
     /// Exponents across chain lengths.
     pub scaling: Scaling,
+    /// Why some numbers are not to be read as results ([`caveats`]): an exponent
+    /// outside its physical range, seeds of one chain length that disagree.
+    pub warnings: Vec<String>,
 }
 
 /// Read, check and measure the traces.
@@ -120,12 +125,14 @@ pub fn analyze_with(paths: &[PathBuf], skip: f64, salvage: bool) -> Result<Repor
     let traces: Vec<TraceResult> = data.iter().map(|d| measure::measure(d, &s)).collect();
     let groups = measure::groups(&traces);
     let scaling = measure::scaling(&groups);
+    let warnings = caveats::warnings(&traces, &groups, &scaling);
     Ok(Report {
         sdpd_version: crate::VERSION,
         skip,
         traces,
         groups,
         scaling,
+        warnings,
     })
 }
 

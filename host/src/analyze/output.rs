@@ -154,6 +154,9 @@ pub fn summary(r: &Report) -> String {
             oe(&sc.tau_p_size_exponent)
         );
     }
+    for w in &r.warnings {
+        let _ = writeln!(s, "warning: {w}");
+    }
     s
 }
 

@@ -1,0 +1,168 @@
+//! Warnings on a report whose numbers should not be read as results: a fitted
+//! Flory exponent outside its physical range, or seeds of one chain length that
+//! disagree beyond their errors.
+
+use super::estimate::Est;
+use super::measure::{ChainResult, Group, Scaling, TraceResult};
+
+/// The range a fitted Flory exponent `nu` may take: above 1 a chain is longer
+/// than stretched, well below 1/3 (a collapsed globule in 3D) it is no coil.
+pub const NU_RANGE: (f64, f64) = (0.25, 1.0);
+
+/// Seeds disagree when their spread is above this many combined standard errors.
+pub const SIGMAS: f64 = 3.0;
+
+/// Seeds of a quantity without errors disagree above this ratio of max to min.
+pub const RATIO: f64 = 2.0;
+
+/// What an unphysical exponent or a seed disagreement usually means.
+const MEANING: &str =
+    "the runs are too short, have too few samples, or the box is too small for the chains";
+
+fn show(x: &Est) -> String {
+    if x.err.is_finite() {
+        format!("{:.3} +- {:.2}", x.value, x.err)
+    } else {
+        format!("{:.3}", x.value)
+    }
+}
+
+fn show_e(x: &Est) -> String {
+    if x.err.is_finite() {
+        format!("{:.3e} +- {:.1e}", x.value, x.err)
+    } else {
+        format!("{:.3e}", x.value)
+    }
+}
+
+/// A warning when the exponent `nu` called `name` is outside [`NU_RANGE`].
+pub fn exponent(name: &str, nu: Option<Est>) -> Option<String> {
+    let nu = nu?;
+    let (lo, hi) = NU_RANGE;
+    if !nu.value.is_finite() || (lo..=hi).contains(&nu.value) {
+        return None;
+    }
+    Some(format!(
+        "{name} = {} is outside the physical range [{lo}, {hi}] of a Flory exponent: {MEANING}; it is no measurement of nu",
+        show(&nu)
+    ))
+}
+
+/// A warning when the per-seed values `(seed, estimate)` of the quantity `name`
+/// at `beads` per chain disagree: the extremes farther apart than [`SIGMAS`]
+/// combined standard errors, or, without finite errors, a ratio above [`RATIO`].
+pub fn seeds(name: &str, beads: u32, runs: &[(u64, Est)]) -> Option<String> {
+    let runs: Vec<&(u64, Est)> = runs.iter().filter(|r| r.1.value.is_finite()).collect();
+    let lo = runs.iter().min_by(|a, b| a.1.value.total_cmp(&b.1.value))?;
+    let hi = runs.iter().max_by(|a, b| a.1.value.total_cmp(&b.1.value))?;
+    if runs.len() < 2 {
+        return None;
+    }
+    let (a, b) = (lo.1, hi.1);
+    let combined = (a.err * a.err + b.err * b.err).sqrt();
+    let beyond = if combined.is_finite() && combined > 0.0 {
+        b.value - a.value > SIGMAS * combined
+    } else if a.value > 0.0 {
+        b.value / a.value > RATIO
+    } else {
+        false
+    };
+    if !beyond {
+        return None;
+    }
+    let how = if combined.is_finite() && combined > 0.0 {
+        format!(
+            "{:.1} times their combined standard error",
+            (b.value - a.value) / combined
+        )
+    } else {
+        format!("a factor {:.2}", b.value / a.value)
+    };
+    Some(format!(
+        "N = {beads}: {name} differs between seeds by {how} (seed {}: {}, seed {}: {}): {MEANING}; the combined value and its error understate the uncertainty",
+        lo.0,
+        show_e(&a),
+        hi.0,
+        show_e(&b)
+    ))
+}
+
+/// Every warning of a report.
+pub fn warnings(traces: &[TraceResult], groups: &[Group], scaling: &Scaling) -> Vec<String> {
+    let mut w = Vec::new();
+    w.extend(exponent("nu(Rg)", scaling.nu_rg));
+    w.extend(exponent("nu(Re)", scaling.nu_re));
+    for g in groups {
+        w.extend(exponent(&format!("N = {}: nu(S(k))", g.beads), g.nu_sk));
+    }
+    type Pick = fn(&ChainResult) -> Option<Est>;
+    let quantities: [(&str, Pick); 5] = [
+        ("<Rg^2>", |c| Some(c.rg2)),
+        ("<Re^2>", |c| Some(c.re2)),
+        ("tau_G", |c| c.tau_g),
+        ("D_L", |c| c.d_fit.map(|f| f.a)),
+        ("D_inf", |c| c.d_inf),
+    ];
+    for g in groups {
+        for (name, pick) in quantities {
+            let runs: Vec<(u64, Est)> = traces
+                .iter()
+                .filter_map(|t| t.chain.as_ref().map(|c| (t.seed, c)))
+                .filter(|(_, c)| c.beads == g.beads)
+                .filter_map(|(s, c)| pick(c).map(|e| (s, e)))
+                .collect();
+            w.extend(seeds(name, g.beads, &runs));
+        }
+    }
+    w
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_exponent_above_one_warns() {
+        let w = exponent("nu(Rg)", Some(Est::new(1.12, 0.10))).expect("warns");
+        assert!(w.starts_with("nu(Rg) = 1.120 +- 0.10 is outside"), "{w}");
+        assert!(w.contains("too short"), "{w}");
+        assert!(exponent("nu(Re)", Some(Est::new(0.2, f64::NAN))).is_some());
+        assert!(exponent("nu(Rg)", Some(Est::new(0.59, 0.02))).is_none());
+        assert!(exponent("nu(Rg)", Some(Est::new(f64::NAN, f64::NAN))).is_none());
+        assert!(exponent("nu(Rg)", None).is_none());
+    }
+
+    #[test]
+    fn seeds_apart_beyond_their_errors_warn() {
+        // D of N = 16 about 3x apart with small errors.
+        let apart = [(1, Est::new(1.0e-3, 1.0e-4)), (2, Est::new(3.1e-3, 2.0e-4))];
+        let w = seeds("D_inf", 16, &apart).expect("warns");
+        assert!(
+            w.starts_with("N = 16: D_inf differs between seeds by 9.4 times"),
+            "{w}"
+        );
+        assert!(
+            w.contains("seed 1: 1.000e-3 +- 1.0e-4, seed 2: 3.100e-3"),
+            "{w}"
+        );
+        // Within three combined errors: no warning.
+        let close = [
+            (1, Est::new(1.0, 0.1)),
+            (2, Est::new(1.3, 0.1)),
+            (3, Est::new(1.1, 0.1)),
+        ];
+        assert!(seeds("<Rg^2>", 8, &close).is_none());
+        // Without errors: a factor above 2 warns, below does not.
+        let nan = f64::NAN;
+        let far = [(1, Est::new(1.0, nan)), (2, Est::new(2.5, nan))];
+        assert!(
+            seeds("tau_G", 8, &far)
+                .expect("warns")
+                .contains("a factor 2.50")
+        );
+        let near = [(1, Est::new(1.0, nan)), (2, Est::new(1.5, nan))];
+        assert!(seeds("tau_G", 8, &near).is_none());
+        // One seed: nothing to compare.
+        assert!(seeds("D_L", 8, &apart[..1]).is_none());
+    }
+}
