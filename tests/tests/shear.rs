@@ -64,7 +64,10 @@ fn check_pairs(dim: u8) {
         );
         for (g, w) in got.iter().zip(&want) {
             assert_eq!((g.0, g.1), (w.0, w.1), "{dim}D offset {}", sh.offset);
-            assert!((g.2 - w.2).norm() < 1e-9 * len[0], "{dim}D: {g:?} vs {w:?}");
+            // The same separation up to rounding (the pass subtracts the image's
+            // shift from r_i, the brute force from r_i - r_j).
+            let tol = 64.0 * Real::EPSILON * len[0];
+            assert!((g.2 - w.2).norm() < tol, "{dim}D: {g:?} vs {w:?}");
         }
         sim.run(7).expect("stable");
     }
