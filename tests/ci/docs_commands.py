@@ -5,7 +5,7 @@
 
 For each file, the fenced code blocks are read in order; a command is a line (with
 its backslash continuations, the shell comment cut off, split at `;` and `&&`) that
-starts with `sdpd` or is `cargo run ... -p sdpd-cli ... -- ARGS` (run as
+starts with `sdpd` or is `cargo run ... -p sdpd-cli ... -- ARGS` (not an `--example`; run as
 `sdpd ARGS`). Each file's commands run in order with `bash -c` in one scratch
 folder, so that a trace or scene file written by one is there for the next:
 
@@ -88,7 +88,7 @@ def commands(path):
                 continue
             if words[0] == "sdpd":
                 found.append((no, block, words[1:], redirect))
-            elif words[:2] == ["cargo", "run"] and "sdpd-cli" in words and "--" in words:
+            elif words[:2] == ["cargo", "run"] and "sdpd-cli" in words and "--" in words and "--example" not in words:
                 found.append((no, block, words[words.index("--") + 1 :], redirect))
     return found
 
