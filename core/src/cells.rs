@@ -610,6 +610,16 @@ impl Shearing {
     }
 }
 
+/// Minimum-image separation `d = r_i - r_j`, across the sliding boundary when
+/// `shear` is given: the one rule the builder, the observers and the bonds share.
+#[inline]
+pub fn min_image_sheared(shear: Option<&Shearing>, d: Vec3, len: &[Real; 3]) -> Vec3 {
+    match shear {
+        Some(sh) => sh.min_image(d, len),
+        None => min_image(d, len),
+    }
+}
+
 /// Minimum-image separation in a periodic box whose positions lie in `[0, L)`.
 #[inline(always)]
 pub fn min_image(mut d: Vec3, len: &[Real; 3]) -> Vec3 {

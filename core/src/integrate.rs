@@ -19,10 +19,10 @@
 use crate::cells::wrap_coord;
 use crate::error::{Quantity, StepError};
 use crate::exec::{Runner, Serial};
-use crate::math;
 use crate::pairs;
 use crate::sim::Sim;
 use crate::storage::{Eval, split};
+use crate::{Vec3, math};
 
 impl Sim<'_> {
     /// Advance one time step.
@@ -49,7 +49,7 @@ impl Sim<'_> {
             for (k, (xo, vo)) in pos_next.iter_mut().zip(vel_next).enumerate() {
                 let i = start + k;
                 let a = force[i] * inv_m[kind[i] as usize];
-                let mut x = pos[i] + vel[i] * dt + a * half_dt2;
+                let mut x = drift(pos[i], vel[i], a, dt, half_dt2);
                 let mut v = vel[i] + a * (lam * dt);
                 for ax in 0..dim {
                     if !x[ax].is_finite() {
@@ -92,21 +92,18 @@ impl Sim<'_> {
             let (st, sc) = (&self.st, &mut self.sc);
             let (vel, force, force_next) = (&*st.vel, &*st.force, &*sc.force_next);
             let (kind, id, slot) = (&*st.kind, &*st.id, &*sc.slot);
-            let (pos, pos_next) = (&*st.pos, &*sc.pos_next);
+            let pos = &*st.pos;
             runner.for_chunks(&mut sc.vel_next[..n], |start, vel_next| {
                 for (k, vo) in vel_next.iter_mut().enumerate() {
                     let i = start + k;
                     let h = 0.5 * dt * inv_m[kind[i] as usize];
                     let mut v = vel[i] + (force[i] + force_next[slot[i] as usize]) * h;
                     if let Some(sh) = shear {
-                        // The jump of a particle that crossed the sliding boundary
-                        // (a wrap moves it by more than half the box).
-                        let dy = pos_next[i].y - pos[i].y;
-                        if dy < -0.5 * ly {
-                            v.x -= sh.jump;
-                        } else if dy > 0.5 * ly {
-                            v.x += sh.jump;
-                        }
+                        // The jump of a particle that crossed the sliding boundary,
+                        // counted from the same unwrapped drift as the first half.
+                        let a = force[i] * inv_m[kind[i] as usize];
+                        let y = drift(pos[i], vel[i], a, dt, half_dt2).y;
+                        v.x -= crossing(y, ly) * sh.jump;
                     }
                     let v2 = v.norm_squared();
                     if !v2.is_finite() {
@@ -212,6 +209,12 @@ impl Sim<'_> {
         }
         Ok(())
     }
+}
+
+/// The unwrapped position after one step of velocity Verlet's drift.
+#[inline(always)]
+fn drift(x: Vec3, v: Vec3, a: Vec3, dt: crate::Real, half_dt2: crate::Real) -> Vec3 {
+    x + v * dt + a * half_dt2
 }
 
 /// How many times an unwrapped `y` crossed the top of the box (`+1`, or more),

@@ -18,7 +18,7 @@
 //! [`crate::noise`] divided by `dt`. In 2D the `espanol-revenga` coefficient
 //! `a = 8 eta/5` gives shear viscosity `eta` and bulk viscosity `2 eta/5`.
 
-use crate::cells::{Bins, CellGrid, NearMut, Shearing, min_image};
+use crate::cells::{Bins, CellGrid, NearMut, Shearing, min_image_sheared};
 use crate::error::{Quantity, StepError};
 use crate::exec::{PairPass, Runner};
 use crate::fene::Bond;
@@ -604,10 +604,7 @@ pub(crate) fn bond_forces<S: FnMut(usize, usize, &Vec3, &Vec3)>(
     for (k, b) in st.bonds.iter().enumerate() {
         let (a, c) = (b.a as usize, b.b as usize);
         let d = st.pos[a] - st.pos[c];
-        let r = match st.shear {
-            Some(sh) => sh.min_image(d, &len),
-            None => min_image(d, &len),
-        };
+        let r = min_image_sheared(st.shear.as_ref(), d, &len);
         let r2 = r.norm_squared();
         match fene.force(&r, r2) {
             Some(f) => sink(a, c, &r, &f),

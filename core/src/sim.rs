@@ -5,7 +5,7 @@
 //! only on the particles, never on the order they were added in. After building,
 //! bonds and chains refer to storage indices, which never change.
 
-use crate::cells::{CellGrid, min_image, wrap_coord};
+use crate::cells::{CellGrid, min_image_sheared, wrap_coord};
 use crate::error::{BuildError, CapacityError};
 use crate::exec::Serial;
 use crate::fene::Bond;
@@ -256,15 +256,11 @@ impl<'a> Builder<'a> {
                 return Err(BuildError::BadBond { bond: k, id: b.b });
             }
             let d = s.pos[a] - s.pos[c];
-            let r = match cfg.shear {
-                Some(le) => {
-                    let t = step as Real * cfg.dt;
-                    crate::cells::Shearing::at(le.gamma_dot, &cfg.box_len, t)
-                        .min_image(d, &cfg.box_len)
-                }
-                None => min_image(d, &cfg.box_len),
-            }
-            .norm();
+            let t = step as Real * cfg.dt;
+            let shear = cfg
+                .shear
+                .map(|le| crate::cells::Shearing::at(le.gamma_dot, &cfg.box_len, t));
+            let r = min_image_sheared(shear.as_ref(), d, &cfg.box_len).norm();
             if cfg.walls.is_some() && math::abs(d.y) > 0.5 * cfg.box_len[1] {
                 return Err(BuildError::Wall {
                     id: s.id[a],
@@ -451,10 +447,7 @@ impl<'a> Sim<'a> {
     /// boundary under shear.
     pub fn min_image(&self, d: Vec3) -> Vec3 {
         let len = self.run.params.config().box_len;
-        match self.shearing_at(self.step_count()) {
-            Some(sh) => sh.min_image(d, &len),
-            None => min_image(d, &len),
-        }
+        min_image_sheared(self.shearing_at(self.step_count()).as_ref(), d, &len)
     }
 
     /// Visit every interacting pair of the current state with its total SDPD pair
