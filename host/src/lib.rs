@@ -17,6 +17,7 @@ pub mod number;
 pub mod parallel;
 pub mod pool;
 pub mod progress;
+pub mod readout;
 pub mod recover;
 pub mod render;
 pub mod run;

@@ -248,8 +248,8 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
     let mut saved: Option<u64> = None;
     // The first write that failed (`Fault::Trace` leaves the trace unwritable).
     let mut fault: Option<Fault> = None;
-    // The kinetic temperature of every observation, for the summary's time average.
-    let mut temperature = sdpd::stats::BlockAverage::<64>::new();
+    // The summary's temperature averages.
+    let mut temperature = crate::readout::Temperatures::new(sim, first, job.until);
 
     let record =
         |trace: &mut Trace, sim: &Sim<'_>, frame: bool, obs: bool| -> Result<Option<Real>> {
@@ -265,7 +265,7 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
     match record(&mut trace, sim, o.frames_every > 0, o.observe_every > 0) {
         Ok(Some(t)) => {
             progress.temperature(t as f64);
-            temperature.push(t as f64);
+            temperature.observe(sim, t as f64);
         }
         Ok(None) => {}
         Err(e) => fault = Some(Fault::trace(e, sim.step_count())),
@@ -286,7 +286,7 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
         match record(&mut trace, sim, due(o.frames_every, s), obs) {
             Ok(Some(t)) => {
                 progress.temperature(t as f64);
-                temperature.push(t as f64);
+                temperature.observe(sim, t as f64);
                 let (name, lim) = sim.limits().binding();
                 if dt > lim && !warned {
                     warned = true;
@@ -455,54 +455,12 @@ pub fn run(sim: &mut Sim<'_>, job: &Job<'_>, out: &Outputs) -> Result<u64> {
             "checkpoint {} at step {last} ({checkpoints} written)",
             out.checkpoint.display()
         );
-        if let (Some(mean), Some(err)) = (temperature.mean(), temperature.error()) {
-            println!(
-                "{}",
-                temperature_summary(mean, err, temperature.count(), spec.config.kt as f64)
-            );
+        for line in temperature.summary() {
+            println!("{line}");
         }
     }
     if out.print_hash {
         println!("state-hash: 0x{hash:016x}");
     }
     Ok(hash)
-}
-
-/// The summary line of the time-averaged kinetic temperature `mean +- err` of
-/// `count` observations: as the ratio to the set `kt` (4 decimals, the same in
-/// every unit system), the absolute value in scientific notation beside it.
-fn temperature_summary(mean: f64, err: f64, count: u64, kt: f64) -> String {
-    let absolute = format!(
-        "T = {mean:.4e} +- {err:.1e}, mean of {count} observations, block-averaged error; set kT = {}",
-        crate::number::num(kt)
-    );
-    if kt > 0.0 {
-        format!(
-            "kinetic temperature T/kT = {:.4} +- {:.4} ({absolute})",
-            mean / kt,
-            err / kt
-        )
-    } else {
-        format!("kinetic temperature {absolute}")
-    }
-}
-
-#[cfg(test)]
-mod temperature_tests {
-    use super::temperature_summary;
-
-    #[test]
-    fn si_temperature_reads_as_a_ratio() {
-        let s = temperature_summary(1.322553e-14, 7.4e-18, 12, 1.38e-14);
-        assert_eq!(
-            s,
-            "kinetic temperature T/kT = 0.9584 +- 0.0005 (T = 1.3226e-14 +- 7.4e-18, \
-             mean of 12 observations, block-averaged error; set kT = 1.38e-14)"
-        );
-        let z = temperature_summary(2.0e-3, 1.0e-4, 3, 0.0);
-        assert!(
-            z.starts_with("kinetic temperature T = 2.0000e-3 +- 1.0e-4"),
-            "{z}"
-        );
-    }
 }
