@@ -28,7 +28,10 @@ fn run(name: &str, steps: u64, threads: Option<usize>) -> (u64, Vec<u64>) {
 }
 
 fn run_by<R: Runner>(name: &str, steps: u64, runner: &mut R) -> (u64, Vec<u64>) {
-    let scene = preset::find(name).expect("preset");
+    run_scene(preset::find(name).expect("preset"), steps, runner)
+}
+
+fn run_scene<R: Runner>(scene: &preset::Scene, steps: u64, runner: &mut R) -> (u64, Vec<u64>) {
     let mut store = HeapStore::new(scene.sizes().expect("sizes"));
     let mut sim = scene.build(store.view()).expect("build");
     sim.run_with(steps, runner).expect("run");
@@ -93,6 +96,49 @@ fn a_large_3d_solvent_is_bit_identical_with_two_and_four_threads() {
     let serial = run("rpf-solvent", 2, None);
     for t in [2, 4] {
         assert_eq!(run("rpf-solvent", 2, Some(t)), serial, "{t} threads");
+    }
+}
+
+/// The golden scene sheared (Lees-Edwards, no body force, 12 sites along x), or between walls
+/// (3 rows each, the bottom one at rest, the top one moving, a body force along x,
+/// no chains): the crossing pass of the sliding boundary and the wall pairs.
+fn golden_with(shear: bool) -> preset::Scene {
+    let mut s = *preset::find("golden").expect("golden");
+    if shear {
+        s.config.body = sdpd::BodyForce::None;
+        s.config.shear = Some(sdpd::LeesEdwards { gamma_dot: 0.3 });
+        // At least four supports along x.
+        s.lattice.n[0] = 12;
+        s.config.box_len[0] = 12.0;
+    } else {
+        s.config.body = sdpd::BodyForce::Constant(sdpd::Vec3::new(0.05, 0.0, 0.0));
+        s.config.kinds = 3;
+        s.config.walls = Some(sdpd::Walls {
+            kind: 2,
+            lo: 3.0,
+            hi: 7.0,
+            u_lo: 0.0,
+            u_hi: 0.2,
+            extrapolate: true,
+        });
+        s.lattice.chains = 0;
+    }
+    s
+}
+
+#[test]
+fn shear_and_walls_are_bit_identical_for_any_thread_count() {
+    for shear in [true, false] {
+        let scene = golden_with(shear);
+        let serial = run_scene(&scene, 12, &mut sdpd::exec::Serial);
+        for t in [1, 2, 3, 5] {
+            let threaded = run_scene(&scene, 12, &mut Threads::new(t));
+            assert!(threaded == serial, "shear {shear}: {t} threads differ");
+        }
+        assert!(
+            run_scene(&scene, 12, &mut Scrambled) == serial,
+            "shear {shear}"
+        );
     }
 }
 
