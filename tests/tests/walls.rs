@@ -1,4 +1,4 @@
-//! Planar walls of frozen particles ([`sdpd::Walls`]): plane Poiseuille and Couette
+//! Planar walls of frozen particles ([`sdpd::Walls`]): plane Poiseuille (2D and 3D) and Couette
 //! flows at kT = 0 against their analytic profiles (steady and start-up), the
 //! slip of the frozen-particle wall measured, the temperature at kT > 0 next to
 //! walls, the reflection safety net, and the build rules.
@@ -108,13 +108,19 @@ const SLIP: [(bool, f64, f64); 2] = [(false, 0.45, 0.75), (true, 0.1, 0.35)];
 #[test]
 fn poiseuille_between_walls_matches_the_analytic_profile_2d() {
     for (extrapolate, slip_lo, slip_hi) in SLIP {
-        poiseuille_profile(extrapolate, slip_lo, slip_hi);
+        poiseuille_profile(2, 20, extrapolate, slip_lo, slip_hi);
     }
 }
 
-fn poiseuille_profile(extrapolate: bool, slip_lo: f64, slip_hi: f64) {
-    let h = 20;
-    let (cfg, eta_eff, rows) = poiseuille(2, h, 8.0, extrapolate);
+#[test]
+fn poiseuille_between_walls_matches_the_analytic_profile_3d() {
+    for (extrapolate, slip_lo, slip_hi) in SLIP {
+        poiseuille_profile(3, 12, extrapolate, slip_lo, slip_hi);
+    }
+}
+
+fn poiseuille_profile(dim: u8, h: u32, extrapolate: bool, slip_lo: f64, slip_hi: f64) {
+    let (cfg, eta_eff, rows) = poiseuille(dim, h, 8.0, extrapolate);
     let w = cfg.walls.unwrap();
     let g = match cfg.body {
         BodyForce::Constant(g) => g.x,
@@ -142,7 +148,7 @@ fn poiseuille_profile(extrapolate: bool, slip_lo: f64, slip_hi: f64) {
         worst_eff = worst_eff.max((s.vx - want).abs() / vmax);
     }
     println!(
-        "2D Poiseuille H = {h}, extrapolate {extrapolate}: zeros at {z0:.3}, {z1:.3} (walls {}, {}), slip {slip:.3} dx, \
+        "{dim}D Poiseuille H = {h}, extrapolate {extrapolate}: zeros at {z0:.3}, {z1:.3} (walls {}, {}), slip {slip:.3} dx, \
          peak {peak:.5} vs v_max {vmax:.5}, worst row {:.2}% of v_max (with the slip {:.2}%)",
         w.lo,
         w.hi,
