@@ -1,7 +1,7 @@
-//! Planar walls of frozen particles ([`sdpd::Walls`]): plane Poiseuille (2D and 3D) and Couette
-//! flows at kT = 0 against their analytic profiles (steady and start-up), the
-//! slip of the frozen-particle wall measured, the temperature at kT > 0 next to
-//! walls, the reflection safety net, and the build rules.
+//! Planar walls of frozen particles ([`sdpd::Walls`]): plane Poiseuille (2D and
+//! 3D) and Couette flows at kT = 0 against their analytic profiles (steady and
+//! start-up), the slip of the frozen-particle wall measured, the temperature at
+//! kT > 0 next to walls, the reflection safety net, and the build rules.
 //!
 //! Reduced units (`eta = 5`, `rho0 = 1`, `c = 10`, Lucy `h = 2.7`), lattice spacing 1:
 //! a channel of `H` fluid rows between walls of 3 rows each (3 >= h), 9 sites along x
