@@ -494,6 +494,7 @@ fn pairs<
         u_lo: 0.0,
         u_hi: 0.0,
         extrapolate: false,
+        repulsion: 0.0,
     });
     let body = |sa, sb, i: usize, j: usize, rij: Vec3, r2| {
         let r = math::sqrt(r2);
@@ -638,6 +639,31 @@ fn body(p: &Params, st: Input<'_>, force: &mut [Vec3], order: &[u32]) {
                 let mg = g * cfg.masses[st.kind[i] as usize];
                 f.x += if st.pos[i].y < half { mg } else { -mg };
             }
+        }
+    }
+    if let Some(w) = cfg.walls
+        && w.repulsion > 0.0
+    {
+        wall_repulsion(&w, cfg.dx, st, force, order);
+    }
+}
+
+/// Add the walls' repulsion ([`crate::Walls::repulsion`]) to the fluid particles
+/// within half a lattice spacing of a wall surface (slot order, `order` the
+/// particle of each slot).
+fn wall_repulsion(w: &crate::Walls, dx: Real, st: Input<'_>, force: &mut [Vec3], order: &[u32]) {
+    let reach = 0.5 * dx;
+    for (f, &i) in force.iter_mut().zip(order) {
+        let i = i as usize;
+        if st.kind[i] == w.kind {
+            continue;
+        }
+        let y = st.pos[i].y;
+        let (d_lo, d_hi) = (y - w.lo, w.hi - y);
+        if d_lo < reach {
+            f.y += w.repulsion * (1.0 - d_lo / reach);
+        } else if d_hi < reach {
+            f.y -= w.repulsion * (1.0 - d_hi / reach);
         }
     }
 }

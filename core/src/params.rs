@@ -52,6 +52,13 @@ pub struct Walls {
     /// (Morris, Fox & Zhu 1997), which moves the no-slip plane onto the surface;
     /// without it the plane lies about half a lattice spacing inside the wall.
     pub extrapolate: bool,
+    /// Strength `A` (a force) of the walls' repulsion, 0 for none: a fluid
+    /// particle closer than half a lattice spacing to a wall surface (`d < dx/2`)
+    /// is pushed back along the wall's normal by `A (1 - 2 d/dx)`, the force of the
+    /// potential `A dx/4 (1 - 2 d/dx)^2`, which keeps thermal particles from
+    /// slipping between the wall particles. A fluid at rest on the lattice (its
+    /// first row at `d = dx/2`) feels none.
+    pub repulsion: Real,
 }
 
 /// Lees-Edwards shear: the periodic images above and below the box slide along x
@@ -161,7 +168,13 @@ fn check_walls(cfg: &Config, w: &Walls) -> Result<(), ParamError> {
         "above walls.lo and at least one support below box.y",
     )?;
     check(w.u_lo.is_finite(), "walls.u_lo", w.u_lo, "finite")?;
-    check(w.u_hi.is_finite(), "walls.u_hi", w.u_hi, "finite")
+    check(w.u_hi.is_finite(), "walls.u_hi", w.u_hi, "finite")?;
+    check(
+        w.repulsion.is_finite() && w.repulsion >= 0.0,
+        "walls.repulsion",
+        w.repulsion,
+        "0 (none) or positive, finite",
+    )
 }
 
 const BOX_FIELDS: [&str; 3] = ["box.x", "box.y", "box.z"];

@@ -85,6 +85,7 @@ pub fn physics_hash(spec: &Spec) -> u64 {
             h.real(x);
         }
         h.int(w.extrapolate as u64);
+        h.real(w.repulsion);
     }
     if let Some(le) = c.shear {
         h.name("lees-edwards");
@@ -135,6 +136,7 @@ mod tests {
                     u_lo: 0.0,
                     u_hi: 0.0,
                     extrapolate: false,
+                    repulsion: 0.0,
                 })
             },
             |s| s.config.shear = Some(sdpd::LeesEdwards { gamma_dot: 0.01 }),

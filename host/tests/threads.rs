@@ -120,6 +120,7 @@ fn golden_with(shear: bool) -> preset::Scene {
             u_lo: 0.0,
             u_hi: 0.2,
             extrapolate: true,
+            repulsion: 0.0,
         });
         s.lattice.chains = 0;
     }

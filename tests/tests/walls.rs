@@ -33,6 +33,7 @@ fn channel(mut cfg: Config, h: u32, u: [Real; 2], extrapolate: bool) -> (Config,
         u_lo: u[0],
         u_hi: u[1],
         extrapolate,
+        repulsion: 0.0,
     });
     (cfg, lattice)
 }
@@ -271,67 +272,164 @@ fn couette_profile(extrapolate: bool, slip_lo: f64, slip_hi: f64) {
     assert!(slip > slip_lo && slip < slip_hi, "slip length {slip} dx");
 }
 
+/// The walls' repulsion in the kT > 0 scenes: 20 kT/dx (`Walls::repulsion`).
+const REPULSION: Real = 20.0;
+
+/// A kT = 1 channel of `h` rows between walls moving at `u`, run 1000 steps to
+/// settle, then `samples` x 10 steps: the fluid's peculiar temperature per axis
+/// (velocities less the steady profile; mean and block error) and the uses of the
+/// safety net in the sampled steps.
+fn thermal_channel(
+    h: u32,
+    u: [Real; 2],
+    extrapolate: bool,
+    repulsion: Real,
+    samples: usize,
+) -> ([(f64, f64); 2], u64, Sim<'static>) {
+    let (mut cfg, lattice) = channel(reduced_2d([9.0, 9.0]), h, u, extrapolate);
+    if let Some(w) = &mut cfg.walls {
+        w.repulsion = repulsion;
+    }
+    let p = Params::new(&cfg).unwrap();
+    let mut sim = lattice_sim(cfg, &lattice);
+    sim.run(1000).expect("stable");
+    let before = sim.wall_reflections();
+    let mut t = [Vec::new(), Vec::new()];
+    for _ in 0..samples {
+        sim.run(10).expect("stable");
+        let mut sum = [0.0f64; 2];
+        let mut count = 0;
+        for (i, (x, v)) in sim.positions().iter().zip(sim.velocities()).enumerate() {
+            if sim.kinds()[i] == 1 {
+                continue;
+            }
+            let vx = v.x - sdpd::analytic::walls_vx(&p, x.y);
+            let m = sim.mass(i) as f64;
+            sum[0] += m * (vx as f64).powi(2);
+            sum[1] += m * (v.y as f64).powi(2);
+            count += 1;
+        }
+        for a in 0..2 {
+            t[a].push(sum[a] / count as f64);
+        }
+    }
+    let temps = [0, 1].map(|a| sdpd_tests::block_mean(&t[a], 10));
+    (temps, sim.wall_reflections() - before, sim)
+}
+
 #[test]
 fn fluid_next_to_walls_keeps_the_set_temperature_per_axis() {
-    // Resting walls and a moving pair (Couette): the fluid's peculiar temperature
-    // (velocities minus the steady profile) is kT on each axis.
+    // Resting walls and a moving pair (Couette), with the walls' repulsion: the
+    // fluid's peculiar temperature (velocities minus the steady profile) is kT on
+    // each axis, and no particle reaches the safety net.
+    let h = 12;
     for (u, extrapolate) in [
         ([0.0, 0.0], false),
         ([-0.1, 0.1], false),
         ([-0.1, 0.1], true),
     ] {
-        let h = 12;
-        let (cfg, lattice) = channel(reduced_2d([9.0, 9.0]), h, u, extrapolate);
-        let p = Params::new(&cfg).unwrap();
-        let mut sim = lattice_sim(cfg, &lattice);
-        sim.run(1000).expect("stable");
-        let mut t = [Vec::new(), Vec::new()];
-        for _ in 0..200 {
-            sim.run(10).expect("stable");
-            let mut sum = [0.0f64; 2];
-            let mut count = 0;
-            for (i, (x, v)) in sim.positions().iter().zip(sim.velocities()).enumerate() {
-                if sim.kinds()[i] == 1 {
-                    continue;
-                }
-                let vx = v.x - sdpd::analytic::walls_vx(&p, x.y);
-                let m = sim.mass(i) as f64;
-                sum[0] += m * (vx as f64).powi(2);
-                sum[1] += m * (v.y as f64).powi(2);
-                count += 1;
-            }
-            for a in 0..2 {
-                t[a].push(sum[a] / count as f64);
-            }
-        }
-        for a in 0..2 {
-            let (m, e) = sdpd_tests::block_mean(&t[a], 10);
+        let (temps, used, sim) = thermal_channel(h, u, extrapolate, REPULSION, 200);
+        for (a, (m, e)) in temps.into_iter().enumerate() {
             println!(
                 "walls moving at {u:?}: T_{} = {m:.4} +- {e:.4}",
                 ["x", "y"][a]
             );
             assert!((m - 1.0).abs() < 0.03 + 4.0 * e, "T_{a} = {m} +- {e}");
         }
-        // Measured: SPH pairs repel weakly at short range (the Lucy kernel's `F r`
-        // vanishes at contact), so at kT = 1 a few fluid particles per thousand
-        // steps pass the first row of wall particles and are reflected: 46 in
-        // 3000 steps of 108 (1.4e-4 per particle and step) here, with no effect on
-        // the temperature. The net must stay that rare.
-        let rate = sim.wall_reflections() as f64 / (3000.0 * (9 * h) as f64);
-        println!(
-            "reflections {} ({rate:.1e} per particle and step)",
-            sim.wall_reflections()
-        );
-        assert!(
-            rate < 5e-4,
-            "the safety net is used {rate:.1e} per particle and step"
-        );
+        assert_eq!(used, 0, "the safety net was used {used} times");
         // The observables leave the walls out: their kind has no temperature, and
         // the fluid's peculiar T_y is near kT in a single sample.
         assert_eq!(observe::kind_temperatures(&sim)[1], 0.0);
         let mut flow = vec![observe::FlowSlab::default(); 12];
         let tp = observe::peculiar_temperature(&sim, 1, &mut flow);
         assert!((tp[1] - 1.0).abs() < 0.25, "peculiar T_y {}", tp[1]);
+    }
+}
+
+#[test]
+fn without_the_repulsion_thermal_particles_slip_through_the_wall() {
+    // Why the repulsion is there: SPH pairs repel weakly at short range (the Lucy
+    // kernel's `F r` vanishes at contact), so at kT = 1 a few fluid particles per
+    // thousand steps pass the first row of wall particles and are reflected.
+    // Measured: 45 in 3000 steps of 108 particles (1.4e-4 per particle and step)
+    // in 2D, 1.8e-4 in 3D; with the repulsion of 20 kT/dx none in 30,000 steps (2D)
+    // and 6000 (3D). Neither changes the temperature.
+    let h = 12;
+    let (temps, used, _) = thermal_channel(h, [-0.1, 0.1], false, 0.0, 300);
+    let rate = used as f64 / (3000.0 * (9 * h) as f64);
+    println!("without repulsion: {used} reflections ({rate:.1e} per particle and step)");
+    assert!(used > 0 && rate < 5e-4, "{used} reflections");
+    for (m, e) in temps {
+        assert!((m - 1.0).abs() < 0.03 + 4.0 * e, "T = {m} +- {e}");
+    }
+}
+
+#[test]
+fn the_repulsion_pushes_along_the_normal_within_half_a_spacing() {
+    // Fluid particles at several distances d from each wall surface: the forces
+    // with the repulsion A less those without it are A (1 - 2 d/dx) along the
+    // normal within dx/2 of a surface, and exactly zero elsewhere.
+    let (mut cfg, lattice) = channel(reduced_2d([9.0, 9.0]), 8, [0.0, 0.0], false);
+    cfg.kt = 0.0;
+    let w = cfg.walls.unwrap();
+    let mut ps = Vec::new();
+    for k in 0..lattice.sites() {
+        let s = lattice.site(k);
+        let y = s[1] as Real + 0.5;
+        if y < w.lo || y >= w.hi {
+            ps.push(Particle {
+                id: k as u32,
+                kind: 1,
+                pos: Vec3::new(s[0] as Real + 0.5, y, 0.0),
+                vel: Vec3::zeros(),
+            });
+        }
+    }
+    let ds: [Real; 5] = [0.02, 0.1, 0.3, 0.5, 1.5];
+    for (k, &d) in ds.iter().enumerate() {
+        for (top, y) in [(false, w.lo + d), (true, w.hi - d)] {
+            ps.push(Particle {
+                id: 10_000 + 2 * k as u32 + top as u32,
+                kind: 0,
+                pos: Vec3::new(1.5 + 1.5 * k as Real, y, 0.0),
+                vel: Vec3::zeros(),
+            });
+        }
+    }
+    let a = 7.0;
+    let forces = |repulsion: Real| {
+        let mut c = cfg;
+        c.walls = Some(Walls { repulsion, ..w });
+        let sim = particle_sim(&c, &ps, &[]).expect("valid");
+        (
+            sim.forces().to_vec(),
+            sim.kinds().to_vec(),
+            sim.positions().to_vec(),
+        )
+    };
+    let (with, kinds, pos) = forces(a);
+    let (without, _, _) = forces(0.0);
+    for i in 0..with.len() {
+        let df = with[i] - without[i];
+        if kinds[i] == 1 {
+            assert_eq!(df, Vec3::zeros(), "wall particle {i}");
+            continue;
+        }
+        let (d_lo, d_hi) = (pos[i].y - w.lo, w.hi - pos[i].y);
+        let want = if d_lo < 0.5 {
+            a * (1.0 - 2.0 * d_lo)
+        } else if d_hi < 0.5 {
+            -a * (1.0 - 2.0 * d_hi)
+        } else {
+            0.0
+        };
+        assert_eq!(df.x, 0.0);
+        assert!(
+            (df.y - want).abs() <= 1e-12 * a,
+            "at y = {}: {} against {want}",
+            pos[i].y,
+            df.y
+        );
     }
 }
 
