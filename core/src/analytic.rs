@@ -148,8 +148,9 @@ pub fn walls_vx(params: &Params, y: Real) -> Real {
 /// The peak speed of the flow a scene is driven to: `|v_x|` of the Newtonian
 /// reverse-Poiseuille profile at `y = Ly/4` ([`rpf_newtonian_vx`]), `rho0 |g| Ly^2 /
 /// (32 eta)`, or in a walled scene a bound on the steady [`walls_vx`], the largest
-/// wall speed plus the Poiseuille peak `rho0 |g_x| H^2 / (8 eta)`; zero without
-/// either. The time-step limits at the start add it to the thermal speeds
+/// wall speed plus the Poiseuille peak `rho0 |g_x| H^2 / (8 eta)`; under
+/// Lees-Edwards shear the speed at the box's top and bottom, `|gamma_dot| Ly / 2`,
+/// relative to its middle; zero without any. The time-step limits at the start add it to the thermal speeds
 /// ([`crate::Sim::start_limits`]).
 ///
 /// ```
@@ -159,6 +160,10 @@ pub fn walls_vx(params: &Params, y: Real) -> Real {
 /// cfg.body = BodyForce::ReversePoiseuille { g: 0.5 };
 /// let p = Params::new(&cfg).unwrap();
 /// assert_eq!(sdpd::analytic::flow_speed(&p), 0.5 * 144.0 / (32.0 * 4.0));
+/// cfg.body = BodyForce::None;
+/// cfg.shear = Some(sdpd::LeesEdwards { gamma_dot: -0.25 });
+/// let p = Params::new(&cfg).unwrap();
+/// assert_eq!(sdpd::analytic::flow_speed(&p), 1.5);
 /// ```
 pub fn flow_speed(params: &Params) -> Real {
     let c = params.config();
@@ -178,6 +183,9 @@ pub fn flow_speed(params: &Params) -> Real {
         return walls + poiseuille;
     }
     let ly = c.box_len[1];
+    if let Some(le) = c.shear {
+        return 0.5 * math::abs(le.gamma_dot) * ly + math::abs(rpf_newtonian_vx(params, 0.25 * ly));
+    }
     math::abs(rpf_newtonian_vx(params, 0.25 * ly))
 }
 
