@@ -145,6 +145,30 @@ pub fn walls_vx(params: &Params, y: Real) -> Real {
     }
 }
 
+/// The steady Lees-Edwards profile from rest, `v_x = gamma_dot (y - Ly/2)` (the
+/// shear carries no net momentum).
+///
+/// ```
+/// assert_eq!(sdpd::analytic::shear_vx(0.5, 8.0, 6.0), 1.0);
+/// ```
+pub fn shear_vx(gamma_dot: Real, ly: Real, y: Real) -> Real {
+    gamma_dot * (y - 0.5 * ly)
+}
+
+/// The steady Newtonian profile `v_x(y)` of whatever drives a scene's flow:
+/// [`walls_vx`] between walls, [`shear_vx`] under Lees-Edwards shear,
+/// [`rpf_newtonian_vx`] otherwise (zero without a reverse-Poiseuille force).
+pub fn steady_vx(params: &Params, y: Real) -> Real {
+    let c = params.config();
+    if c.walls.is_some() {
+        walls_vx(params, y)
+    } else if let Some(le) = c.shear {
+        shear_vx(le.gamma_dot, c.box_len[1], y) + rpf_newtonian_vx(params, y)
+    } else {
+        rpf_newtonian_vx(params, y)
+    }
+}
+
 /// The peak speed of the flow a scene is driven to: `|v_x|` of the Newtonian
 /// reverse-Poiseuille profile at `y = Ly/4` ([`rpf_newtonian_vx`]), `rho0 |g| Ly^2 /
 /// (32 eta)`, or in a walled scene a bound on the steady [`walls_vx`], the largest

@@ -116,6 +116,27 @@ pub struct Config {
     pub shear: Option<LeesEdwards>,
 }
 
+impl Config {
+    /// Whether the scene drives a mean flow: a body force, a moving wall or
+    /// Lees-Edwards shear (then the plain kinetic temperature includes the flow,
+    /// and the peculiar one, [`crate::observe::peculiar_temperature`], is kT's).
+    ///
+    /// ```
+    /// use sdpd::{BodyForce, Config, LeesEdwards};
+    /// let mut c = Config::reduced(12);
+    /// assert!(!c.drives_flow());
+    /// c.body = BodyForce::ReversePoiseuille { g: 0.1 };
+    /// assert!(c.drives_flow());
+    /// c.body = BodyForce::None;
+    /// c.shear = Some(LeesEdwards { gamma_dot: 0.1 });
+    /// assert!(c.drives_flow());
+    /// ```
+    pub fn drives_flow(&self) -> bool {
+        let walls_move = self.walls.is_some_and(|w| w.u_lo != 0.0 || w.u_hi != 0.0);
+        !matches!(self.body, BodyForce::None) || walls_move || self.shear.is_some()
+    }
+}
+
 /// Validated parameters with derived constants.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {

@@ -5,7 +5,6 @@
 //! `sdpd::observe`; this module only averages and words them.
 
 use sdpd::observe::{self, FlowSlab};
-use sdpd::params::BodyForce;
 use sdpd::stats::BlockAverage;
 use sdpd::{Config, Sim};
 
@@ -15,12 +14,6 @@ pub const SKIP: f64 = 0.1;
 
 /// A time average with its block-averaged error.
 type Average = BlockAverage<64>;
-
-/// Whether `cfg` drives a mean flow: a body force, a moving wall or shear.
-pub fn drives_flow(cfg: &Config) -> bool {
-    let walls_move = cfg.walls.is_some_and(|w| w.u_lo != 0.0 || w.u_hi != 0.0);
-    !matches!(cfg.body, BodyForce::None) || walls_move || cfg.shear.is_some()
-}
 
 /// The peculiar temperature's slabs along y, about two lattice spacings wide.
 fn slab_count(cfg: &Config) -> usize {
@@ -50,7 +43,7 @@ impl Temperatures {
     pub fn new(sim: &Sim<'_>, first: u64, until: u64) -> Self {
         let cfg = sim.params().config();
         let skip = (SKIP * until.saturating_sub(first) as f64).ceil() as u64;
-        let peculiar = drives_flow(cfg).then(|| Peculiar {
+        let peculiar = cfg.drives_flow().then(|| Peculiar {
             slabs: vec![FlowSlab::default(); slab_count(cfg)],
             axes: [Average::new(), Average::new(), Average::new()],
         });
@@ -155,16 +148,5 @@ mod tests {
         );
         let z = value(2.0e-3, 1.0e-4, 0.0, "span");
         assert_eq!(z, "T = 2.0000e-3 +- 1.0e-4, span");
-    }
-
-    #[test]
-    fn a_flow_is_a_body_force_a_moving_wall_or_shear() {
-        let mut c = Config::reduced(9);
-        assert!(!drives_flow(&c));
-        c.body = BodyForce::ReversePoiseuille { g: 0.1 };
-        assert!(drives_flow(&c));
-        c.body = BodyForce::None;
-        c.shear = Some(sdpd::LeesEdwards { gamma_dot: 0.1 });
-        assert!(drives_flow(&c));
     }
 }

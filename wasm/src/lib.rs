@@ -82,10 +82,13 @@ pub mod stat {
     pub const PECULIAR_TEMPERATURE: usize = 20;
     /// Root mean square end-to-end distance over the chains (0 without chains).
     pub const RE_RMS: usize = 23;
-    /// 1 with a body force, 0 without.
-    pub const BODY_FORCE: usize = 24;
+    /// 1 when the scene drives a mean flow (a body force, a moving wall or
+    /// shear: `Config::drives_flow`), 0 otherwise.
+    pub const FLOW: usize = 24;
+    /// Kind of the wall particles, -1 without walls.
+    pub const WALL_KIND: usize = 25;
     /// Number of entries.
-    pub const LEN: usize = 25;
+    pub const LEN: usize = 26;
 }
 
 /// Everything the page keeps between calls.
@@ -499,7 +502,8 @@ pub extern "C" fn sdpd_observe() -> *const f64 {
         };
         st[stat::RG_RMS] = rms(rg2);
         st[stat::RE_RMS] = rms(re2);
-        st[stat::BODY_FORCE] = f64::from(u8::from(cfg.body != sdpd::BodyForce::None));
+        st[stat::FLOW] = f64::from(u8::from(cfg.drives_flow()));
+        st[stat::WALL_KIND] = cfg.walls.map_or(-1.0, |w| f64::from(w.kind));
         st[stat::DT] = cfg.dt as f64;
         st[stat::DT_LIMIT] = limit as f64;
         st[stat::DT_LIMIT_KIND] = sdpd::Limits::NAMES
@@ -583,7 +587,7 @@ pub extern "C" fn sdpd_profile(slabs: u32) -> i32 {
                 let row = &mut out[PROFILE_COLUMNS * k..PROFILE_COLUMNS * (k + 1)];
                 row[0] = s.y as f64;
                 row[1] = s.vx as f64;
-                row[2] = sdpd::analytic::rpf_newtonian_vx(sim.params(), s.y) as f64;
+                row[2] = sdpd::analytic::steady_vx(sim.params(), s.y) as f64;
                 row[3] = s.count as f64;
                 row[4] = s.density[0] as f64;
                 row[5] = s.density[1] as f64;

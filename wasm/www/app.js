@@ -8,6 +8,8 @@ const BG = '#0f1420';
 const SOLVENT = 'rgba(90, 170, 255, 0.55)';
 const SOLVENT_3D = 'rgba(90, 170, 255, 0.12)'; // faded: the chain is what a 3D scene shows
 const BEAD = '#ff8a3d';
+const WALL = 'rgba(102, 112, 133, 0.9)';
+const WALL_3D = 'rgba(102, 112, 133, 0.35)';
 const BOND = '#ffc49a';
 const FRAME_BUDGET_MS = 12; // stepping time per animation frame
 const HISTORY = 600; // points kept in the time plots
@@ -374,7 +376,7 @@ function draw(o = sim.observe()) {
     const alpha = o.dim === 2 ? 0.8 : 0.2;
     const paths = byVx ? Array.from({ length: BINS }, () => new Path2D()) : [new Path2D()];
     for (let i = 0; i < n; i++) {
-      if (kinds[i] === 1) continue;
+      if (kinds[i] === 1 || kinds[i] === o.wallKind) continue;
       const [x, y, f] = project(i);
       const path = paths[byVx ? binOf(i) : 0];
       path.moveTo(x + rs * f, y);
@@ -384,6 +386,19 @@ function draw(o = sim.observe()) {
       ctx.fillStyle = byVx ? binColor(b, alpha) : o.dim === 2 ? SOLVENT : SOLVENT_3D;
       ctx.fill(path);
     });
+  }
+  // Wall particles (frozen), in grey whatever the colouring: they are not fluid.
+  if (o.wallKind >= 0) {
+    const rs = Math.max(1, (o.dim === 2 ? 0.8 : 0.5) * r);
+    const walls = new Path2D();
+    for (let i = 0; i < n; i++) {
+      if (kinds[i] !== o.wallKind) continue;
+      const [x, y, f] = project(i);
+      walls.moveTo(x + rs * f, y);
+      walls.arc(x, y, rs * f, 0, 2 * Math.PI);
+    }
+    ctx.fillStyle = o.dim === 2 ? WALL : WALL_3D;
+    ctx.fill(walls);
   }
   // The chains. 2D: beads where they are, bonds that cross a periodic boundary
   // skipped. 3D: each chain unwrapped around its centre of mass (the core's
@@ -428,7 +443,7 @@ function draw(o = sim.observe()) {
     });
     beads.sort((p, q) => p[2] - q[2]);
   } else {
-    for (let i = 0; i < n; i++) if (kinds[i] === 1) beads.push([...project(i), i]);
+    for (let i = 0; i < n; i++) if (kinds[i] === 1 && kinds[i] !== o.wallKind) beads.push([...project(i), i]);
   }
   ctx.strokeStyle = '#7a3300';
   ctx.lineWidth = Math.max(1, 0.08 * r);
@@ -524,12 +539,13 @@ function plot(canvas, series, xlabel, ylabel, { xInteger = false, yRange = null 
   }
 }
 
-// The first plot: the velocity profile under a body force; without one there is
-// no mean flow to show (the profile would be auto-scaled noise), so the chains'
+// The first plot: the velocity profile of a driven flow (body force, moving walls
+// or shear) against its steady Newtonian profile; without a flow there is no mean
+// flow to show (the profile would be auto-scaled noise), so the chains'
 // end-to-end distance over time instead.
 function drawPlots(rows, o) {
   const canvas = $('plot-profile');
-  if (o.bodyForce) {
+  if (o.flow) {
     canvas.dataset.plot = 'profile';
     $('plot1-title').innerHTML = 'velocity profile v<sub>x</sub>(y)';
     plot(canvas, [
@@ -538,7 +554,7 @@ function drawPlots(rows, o) {
     ], 'v_x', 'y', { yRange: [0, o.box[1]] });
   } else {
     canvas.dataset.plot = 'end-to-end';
-    $('plot1-title').innerHTML = 'end-to-end distance R<sub>e</sub> (no body force: no flow profile)';
+    $('plot1-title').innerHTML = 'end-to-end distance R<sub>e</sub> (no driven flow: no flow profile)';
     plot(canvas, [
       { points: o.chains > 0 ? history.map((h) => [h.step, h.re]) : [], color: '#0e9384', label: 'rms over chains' },
     ], 'step', 'R_e', { xInteger: true });

@@ -22,7 +22,7 @@ const S = {
   step: 0, time: 1, particles: 2, temperature: 3, temperatureMean: 6, rgRms: 7,
   dt: 8, dtLimit: 9, dtLimitKind: 10, maxStretch: 11, densityMean: 12, chains: 13,
   bonds: 14, dim: 15, box: 16, kineticEnergy: 19, peculiarTemperature: 20, reRms: 23,
-  bodyForce: 24, len: 25,
+  flow: 24, wallKind: 25, len: 26,
 };
 export const LIMIT_NAMES = ['sound', 'viscous', 'body-force', 'fene'];
 export const PROFILE_COLUMNS = 6;
@@ -154,7 +154,8 @@ export class Sdpd {
       kineticEnergy: s[S.kineticEnergy],
       peculiarTemperature: [s[S.peculiarTemperature], s[S.peculiarTemperature + 1], s[S.peculiarTemperature + 2]],
       reRms: s[S.reRms],
-      bodyForce: s[S.bodyForce] === 1,
+      flow: s[S.flow] === 1,
+      wallKind: s[S.wallKind],
     };
   }
 
