@@ -147,7 +147,8 @@ pub fn build<'a>(spec: &Spec, src: &Source, store: &'a mut HeapStore) -> Result<
 }
 
 /// Resolve `dt_fraction` into `config.dt` with a probe build of the initial state,
-/// and return the storage sizes.
+/// and return the storage sizes (for callers that need the final step without
+/// running; a run resolves on its own build with [`build_resolved`]).
 pub fn resolve(spec: &mut Spec, src: &Source) -> Result<Sizes> {
     resolve_within(spec, src, memory_limit())
 }
@@ -155,28 +156,47 @@ pub fn resolve(spec: &mut Spec, src: &Source) -> Result<Sizes> {
 /// [`resolve`] with a memory limit of `limit` bytes instead of [`memory_limit`].
 pub fn resolve_within(spec: &mut Spec, src: &Source, limit: u64) -> Result<Sizes> {
     let sizes = sizes_within(spec, src, limit)?;
-    if let DtRule::Fraction(f) = spec.dt_rule {
-        let binding = {
-            let mut probe = HeapStore::new(sizes);
-            let sim = build(spec, src, &mut probe)?;
-            sim.start_limits().binding()
-        };
-        let dt = f * binding.1;
-        if !(dt > 0.0 && dt.is_finite()) {
-            return Err(src.bad(
-                "time.dt_fraction",
-                format!(
-                    "time.dt_fraction = {f} of the binding {} limit {} gives dt = {}: allowed a finite dt > 0 (give time.dt instead)",
-                    binding.0,
-                    binding.1,
-                    crate::number::real(dt)
-                ),
-            ));
-        }
-        spec.config.dt = dt;
-        Params::new(&spec.config).map_err(|e| crate::scenefile::param_failure(&e, spec, src))?;
+    if matches!(spec.dt_rule, DtRule::Fraction(_)) {
+        let mut probe = HeapStore::new(sizes);
+        build_resolved(spec, src, &mut probe)?;
     }
     Ok(sizes)
+}
+
+/// Build the scene into `store` and, for a `dt_fraction`, resolve `config.dt`
+/// from the time-step limits of the built state: one build either way. The state
+/// is built with the provisional step, then given the final one with
+/// `Sim::set_params`, which recomputes the forces of step 0; the initial state
+/// (lattice, velocities) does not depend on the step, so the result is bit for
+/// bit the state built with the final step.
+pub fn build_resolved<'a>(
+    spec: &mut Spec,
+    src: &Source,
+    store: &'a mut HeapStore,
+) -> Result<Sim<'a>> {
+    let mut sim = build(spec, src, store)?;
+    let DtRule::Fraction(f) = spec.dt_rule else {
+        return Ok(sim);
+    };
+    let binding = sim.start_limits().binding();
+    let dt = f * binding.1;
+    if !(dt > 0.0 && dt.is_finite()) {
+        return Err(src.bad(
+            "time.dt_fraction",
+            format!(
+                "time.dt_fraction = {f} of the binding {} limit {} gives dt = {}: allowed a finite dt > 0 (give time.dt instead)",
+                binding.0,
+                binding.1,
+                crate::number::real(dt)
+            ),
+        ));
+    }
+    spec.config.dt = dt;
+    let params =
+        Params::new(&spec.config).map_err(|e| crate::scenefile::param_failure(&e, spec, src))?;
+    sim.set_params(params)
+        .map_err(|e| build_failure(&e, spec, src))?;
+    Ok(sim)
 }
 
 /// Refuse a time step above the binding limit at the start unless `force`.

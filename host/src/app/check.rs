@@ -64,9 +64,9 @@ pub fn lambda_note(lambda: f64, ratio: f64) -> String {
 /// Run `sdpd check`.
 pub fn cmd_check(a: &CheckArgs) -> Result<()> {
     let sets = a.scene_args.sets(None)?;
-    let (spec, src, sizes) = load(&a.scene, &sets)?;
+    let (mut spec, src, sizes) = load(&a.scene, &sets)?;
     let mut store = HeapStore::new(sizes);
-    let mut sim = setup::build(&spec, &src, &mut store)?;
+    let mut sim = setup::build_resolved(&mut spec, &src, &mut store)?;
     let limits: Limits = sim.start_limits();
     let (bname, blim) = limits.binding();
     crate::trace::log_time_scale(spec.config.dt, spec.steps)

@@ -193,15 +193,23 @@ pub fn preset_names() -> String {
         .join(", ")
 }
 
-/// The scene text and its origin for a file path or preset name.
-pub fn scene_text(arg: &str) -> Result<(String, String)> {
+/// A scene argument: a file's text, or a built-in preset.
+enum SceneArg {
+    /// A scene file: its path (the origin of messages) and text.
+    File(String, String),
+    /// A built-in preset.
+    Preset(&'static sdpd::preset::Scene),
+}
+
+/// What a scene argument names: a readable file, else a preset.
+fn scene_arg(arg: &str) -> Result<SceneArg> {
     let path = Path::new(arg);
     if path.is_file() {
         let text = std::fs::read_to_string(path).input(format!("scene file {arg}"))?;
-        return Ok((arg.to_string(), text));
+        return Ok(SceneArg::File(arg.to_string(), text));
     }
     if let Some(p) = sdpd::preset::find(arg) {
-        return Ok((format!("preset {arg}"), to_toml(&Spec::from_preset(p))));
+        return Ok(SceneArg::Preset(p));
     }
     let why = if path.exists() {
         "is not a file"
@@ -214,10 +222,57 @@ pub fn scene_text(arg: &str) -> Result<(String, String)> {
     )))
 }
 
-/// Parse, validate and resolve a scene (file or preset) with overrides.
+/// The scene text and its origin for a file path or preset name (a preset as
+/// `sdpd scenes show` prints it).
+pub fn scene_text(arg: &str) -> Result<(String, String)> {
+    Ok(match scene_arg(arg)? {
+        SceneArg::File(origin, text) => (origin, text),
+        SceneArg::Preset(p) => (format!("preset {arg}"), to_toml(&Spec::from_preset(p))),
+    })
+}
+
+/// Parse and validate a scene (file or preset) with overrides, without building
+/// it. A preset without overrides is taken as it is ([`Spec::from_preset`]); with
+/// overrides it goes through its scene file, so that a `--set` is checked exactly
+/// as in a file. A `time.dt_fraction` is still unresolved: [`setup::build_resolved`]
+/// resolves it on the run's own build (or [`setup::resolve`] on a probe build).
+pub fn parse_scene(arg: &str, sets: &[(String, toml::Value)]) -> Result<(Spec, Source)> {
+    match scene_arg(arg)? {
+        SceneArg::Preset(p) if sets.is_empty() => {
+            let spec = Spec::from_preset(p);
+            // The text is what `sdpd scenes show` prints: messages point into it.
+            let src = Source {
+                origin: format!("preset {arg}"),
+                text: to_toml(&spec),
+                overridden: Vec::new(),
+            };
+            Ok((spec, src))
+        }
+        SceneArg::Preset(p) => scenefile::parse(
+            &format!("preset {arg}"),
+            &to_toml(&Spec::from_preset(p)),
+            sets,
+        ),
+        SceneArg::File(origin, text) => scenefile::parse(&origin, &text, sets),
+    }
+}
+
+/// Parse and validate a scene (file or preset) with overrides, and its storage
+/// sizes (checked against memory). A `time.dt_fraction` is resolved when the scene
+/// is built ([`setup::build_resolved`]); until then `config.dt` is provisional.
 pub fn load(arg: &str, sets: &[(String, toml::Value)]) -> Result<(Spec, Source, sdpd::Sizes)> {
-    let (origin, text) = scene_text(arg)?;
-    let (mut spec, src) = scenefile::parse(&origin, &text, sets)?;
+    let (spec, src) = parse_scene(arg, sets)?;
+    let sizes = setup::sizes(&spec, &src)?;
+    Ok((spec, src, sizes))
+}
+
+/// [`load`] with a `time.dt_fraction` resolved (by a probe build): for callers that
+/// need the final time step without running the scene.
+pub fn load_resolved(
+    arg: &str,
+    sets: &[(String, toml::Value)],
+) -> Result<(Spec, Source, sdpd::Sizes)> {
+    let (mut spec, src) = parse_scene(arg, sets)?;
     let sizes = setup::resolve(&mut spec, &src)?;
     Ok((spec, src, sizes))
 }
@@ -254,7 +309,7 @@ pub fn cmd_run(a: &RunArgs) -> Result<()> {
     run_new(&spec, &src, sizes, &out, a.scene_args.force, threads)
 }
 
-/// Build a loaded scene, check its time step (`force`: accept one above the
+/// Build a loaded scene (resolving a `time.dt_fraction`), check its time step (`force`: accept one above the
 /// binding limit) and run it from step 0 to its `steps` into `out`: what
 /// `sdpd run` and each run of `sdpd sweep` do.
 pub fn run_new(
@@ -265,17 +320,58 @@ pub fn run_new(
     force: bool,
     threads: crate::parallel::Threads,
 ) -> Result<()> {
+    let mut spec = spec.clone();
     let mut store = HeapStore::new(sizes);
-    let mut sim = setup::build(spec, src, &mut store)?;
+    let mut sim = setup::build_resolved(&mut spec, src, &mut store)?;
     let limits = sim.start_limits();
-    setup::check_dt(spec, src, &limits, force)?;
-    let toml = to_toml(spec);
+    setup::check_dt(&spec, src, &limits, force)?;
+    let toml = to_toml(&spec);
     let job = Job {
-        spec,
+        spec: &spec,
         scene_toml: &toml,
         until: spec.steps,
         resumed_from: None,
         threads,
     };
     run::run(&mut sim, &job, out).map(|_| ())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The typed route of a preset and the route through its scene file give the
+    /// same scene, for every preset: the two cannot drift apart.
+    #[test]
+    fn a_preset_loads_as_its_scene_file_parses() {
+        for p in sdpd::preset::PRESETS.iter() {
+            let (typed, _) = parse_scene(p.name, &[]).unwrap();
+            let text = to_toml(&Spec::from_preset(p));
+            let (parsed, _) = scenefile::parse("s.toml", &text, &[]).unwrap();
+            assert_eq!(typed, parsed, "preset {}", p.name);
+            assert_eq!(to_toml(&typed), text, "preset {}", p.name);
+        }
+    }
+
+    /// Resolving `time.dt_fraction` on the run's build gives the state of a build
+    /// with the resolved step given explicitly, bit for bit.
+    #[test]
+    fn one_build_resolves_dt_fraction_as_two_did() {
+        let sets = vec![("time.dt_fraction".to_string(), toml::Value::Float(0.5))];
+        let (mut spec, src) = parse_scene("default", &sets).unwrap();
+        let sizes = setup::sizes(&spec, &src).unwrap();
+        let mut store = HeapStore::new(sizes);
+        let mut once = setup::build_resolved(&mut spec, &src, &mut store).unwrap();
+        let mut explicit = spec.clone();
+        explicit.dt_rule = scenefile::DtRule::Explicit;
+        let mut store2 = HeapStore::new(sizes);
+        let mut fresh = setup::build(&explicit, &src, &mut store2).unwrap();
+        assert_eq!(once.forces(), fresh.forces());
+        for _ in 0..3 {
+            once.step().unwrap();
+            fresh.step().unwrap();
+        }
+        assert_eq!(once.state_hash(), fresh.state_hash());
+        assert_eq!(once.time(), fresh.time());
+    }
 }

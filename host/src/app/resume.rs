@@ -1,7 +1,7 @@
 //! `sdpd resume`: a run continued from a checkpoint, refused unless the checkpoint's
 //! scene is intact (and, with `--scene`, the one given).
 
-use super::{ExecArgs, OutArgs, load, warn_build};
+use super::{ExecArgs, OutArgs, load_resolved, warn_build};
 use crate::checkpoint;
 use crate::error::{Failure, Result};
 use crate::identity::physics_hash;
@@ -54,7 +54,7 @@ pub fn cmd_resume(a: &ResumeArgs) -> Result<()> {
         )));
     }
     if let Some(other) = &a.scene {
-        let (o, _, _) = load(other, &[])?;
+        let (o, _, _) = load_resolved(other, &[])?;
         let h = physics_hash(&o);
         if h != hash {
             return Err(Failure::input(format!(

@@ -41,9 +41,9 @@ pub fn cmd_export(a: &ExportArgs) -> Result<()> {
             a.engine
         )));
     }
-    let (spec, src, sizes) = app::load(&a.scene, &a.overrides.sets()?)?;
+    let (mut spec, src, sizes) = app::load(&a.scene, &a.overrides.sets()?)?;
     let mut store = HeapStore::new(sizes);
-    let sim = setup::build(&spec, &src, &mut store)?;
+    let sim = setup::build_resolved(&mut spec, &src, &mut store)?;
     lammps::check(&spec, &src, &sim)?;
     let mut files = lammps::write(&spec, &sim, &a.out)?;
     if a.with_forces {

@@ -125,13 +125,18 @@ pub struct Spec {
 }
 
 impl Spec {
-    /// The spec of a built-in preset, with default output cadences.
+    /// The spec of a built-in preset, with default output cadences. The masses of
+    /// kinds not in use are 1, as in a scene file (which lists only those in use).
     pub fn from_preset(s: &Scene) -> Self {
+        let mut config = s.config;
+        for m in config.masses.iter_mut().skip(s.config.kinds as usize) {
+            *m = 1.0;
+        }
         Spec {
             name: s.name.to_string(),
             about: s.about.to_string(),
             units: s.units,
-            config: s.config,
+            config,
             lattice: s.lattice,
             steps: s.steps,
             output: Output::for_steps(s.steps, s.lattice.n[1]),
