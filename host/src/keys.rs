@@ -1,5 +1,184 @@
-//! Every key of a scene file: its type, unit and allowed range. Error messages and
-//! `docs/cli.md` both read this table, so they cannot drift apart.
+//! Every key of a scene file: its type, unit and allowed values as a typed
+//! [`Rule`]. The words of error messages and of `docs/cli.md`, the checks of
+//! [`crate::scenefile`] and the order of printed scene files all come from this
+//! table, so they cannot drift apart. Adding a key is one entry of [`KEYS`] (and
+//! its field in the file structs).
+
+/// One end of a range of reals.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Bound {
+    /// No bound on this side.
+    Open,
+    /// The value itself allowed.
+    Incl(f64),
+    /// Up to the value, not including it.
+    Excl(f64),
+}
+
+/// The allowed values of a key, checked by [`Rule::check_int`],
+/// [`Rule::check_real`], [`Rule::check_str`] and put in words by [`Rule::words`].
+#[derive(Clone, Copy, Debug)]
+pub enum Rule {
+    /// An integer from `min` to `max`.
+    Int {
+        /// Smallest allowed.
+        min: u64,
+        /// Largest allowed.
+        max: u64,
+    },
+    /// A finite real between the bounds.
+    Real {
+        /// Lower end.
+        lo: Bound,
+        /// Upper end.
+        hi: Bound,
+    },
+    /// One of these strings.
+    Choice(&'static [&'static str]),
+    /// One of the names of a core enum (or of the accuracy presets), from the core's
+    /// own lists, so that a variant added there shows up here.
+    Named(fn() -> Vec<&'static str>),
+    /// A scene name: 1 to 64 of `a-z A-Z 0-9 . _ -`, not starting with a dot.
+    Name,
+    /// Any one line of text.
+    Line,
+    /// `true` or `false`.
+    Bool,
+    /// A rule across keys, checked in [`crate::scenefile`]; in words, and a value
+    /// (TOML) that breaks it in the default preset.
+    Cross {
+        /// The rule in words.
+        words: &'static str,
+        /// A TOML value that breaks the rule.
+        bad: &'static str,
+    },
+}
+
+/// An integer as the table writes it: `2^63 - 1` for `i64::MAX`.
+fn int_words(x: u64) -> String {
+    if x == i64::MAX as u64 {
+        "2^63 - 1".into()
+    } else {
+        x.to_string()
+    }
+}
+
+fn real_words(x: f64) -> String {
+    crate::number::num(x)
+}
+
+impl Bound {
+    fn admits_below(self, v: f64) -> bool {
+        match self {
+            Bound::Open => true,
+            Bound::Incl(a) => v >= a,
+            Bound::Excl(a) => v > a,
+        }
+    }
+
+    fn admits_above(self, v: f64) -> bool {
+        match self {
+            Bound::Open => true,
+            Bound::Incl(b) => v <= b,
+            Bound::Excl(b) => v < b,
+        }
+    }
+}
+
+impl Rule {
+    /// The allowed values in words; `name` is the last part of the key's path
+    /// (`jitter` in `0 <= jitter < 0.5`).
+    pub fn words(&self, name: &str) -> String {
+        match *self {
+            Rule::Int { min, max } if max == min + 1 => format!("{min} or {max}"),
+            Rule::Int { min, max } => format!("{} to {}", int_words(min), int_words(max)),
+            Rule::Real { lo, hi } => match (lo, hi) {
+                (Bound::Open, Bound::Open) => "finite".into(),
+                (Bound::Incl(a), Bound::Open) => format!(">= {} and finite", real_words(a)),
+                (Bound::Excl(a), Bound::Open) => format!("> {} and finite", real_words(a)),
+                (Bound::Open, Bound::Incl(b)) => format!("<= {}", real_words(b)),
+                (Bound::Open, Bound::Excl(b)) => format!("< {}", real_words(b)),
+                (Bound::Incl(a), Bound::Incl(b)) => {
+                    format!("{} to {}", real_words(a), real_words(b))
+                }
+                (lo, hi) => {
+                    let l = match lo {
+                        Bound::Incl(a) => format!("{} <= ", real_words(a)),
+                        Bound::Excl(a) => format!("{} < ", real_words(a)),
+                        Bound::Open => String::new(),
+                    };
+                    let h = match hi {
+                        Bound::Incl(b) => format!(" <= {}", real_words(b)),
+                        Bound::Excl(b) => format!(" < {}", real_words(b)),
+                        Bound::Open => String::new(),
+                    };
+                    format!("{l}{name}{h}")
+                }
+            },
+            Rule::Choice(names) => quoted(names.iter().copied()),
+            Rule::Named(names) => quoted(names().into_iter()),
+            Rule::Name => "1 to 64 of a-z A-Z 0-9 . _ -".into(),
+            Rule::Line => "any one line".into(),
+            Rule::Bool => "true or false".into(),
+            Rule::Cross { words, .. } => words.into(),
+        }
+    }
+
+    /// Whether the integer `v` is allowed (true for a rule on other values).
+    pub fn check_int(&self, v: u64) -> bool {
+        match *self {
+            Rule::Int { min, max } => (min..=max).contains(&v),
+            _ => true,
+        }
+    }
+
+    /// Whether the real `v` is allowed (every rule of reals wants it finite).
+    pub fn check_real(&self, v: f64) -> bool {
+        match *self {
+            Rule::Real { lo, hi } => v.is_finite() && lo.admits_below(v) && hi.admits_above(v),
+            _ => v.is_finite(),
+        }
+    }
+
+    /// Whether the string `v` is allowed (true for a rule on other values).
+    pub fn check_str(&self, v: &str) -> bool {
+        match *self {
+            Rule::Choice(names) => names.contains(&v),
+            Rule::Named(names) => names().contains(&v),
+            Rule::Name => {
+                !v.is_empty()
+                    && v.len() <= 64
+                    && !v.starts_with('.')
+                    && v.chars()
+                        .all(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-'))
+            }
+            Rule::Line => !v.contains('\n'),
+            _ => true,
+        }
+    }
+
+    /// A TOML value just outside the rule (for the tests that every key refuses
+    /// one), or `None` when the file's types leave no such value.
+    pub fn bad_value(&self) -> Option<String> {
+        let real = |x: f64| format!("{x:?}");
+        match *self {
+            Rule::Int { max, .. } if max < i64::MAX as u64 => Some((max + 1).to_string()),
+            Rule::Int { min, .. } => Some(format!("{}", min as i128 - 1)),
+            Rule::Real { lo, hi } => Some(match (lo, hi) {
+                (Bound::Excl(a), _) => real(a),
+                (Bound::Incl(a), _) => real(a - 1.0),
+                (_, Bound::Excl(b)) => real(b),
+                (_, Bound::Incl(b)) => real(b + 1.0),
+                _ => "nan".into(),
+            }),
+            Rule::Choice(_) | Rule::Named(_) => Some("\"no-such-name\"".into()),
+            Rule::Name => Some("\"no spaces\"".into()),
+            Rule::Line => Some("\"two\\nlines\"".into()),
+            Rule::Bool => Some("\"maybe\"".into()),
+            Rule::Cross { bad, .. } => Some(bad.into()),
+        }
+    }
+}
 
 /// One key of a scene file.
 #[derive(Clone, Copy, Debug)]
@@ -10,26 +189,95 @@ pub struct Key {
     pub ty: &'static str,
     /// Unit (`-` for none; `L`, `M`, `T` for length, mass, time in the scene's units).
     pub unit: &'static str,
-    /// Allowed values, in words.
-    pub allowed: &'static str,
+    /// Allowed values.
+    pub rule: Rule,
+    /// Words after the rule's (`; give p0 or c, not both`, ` (optional)`).
+    pub note: &'static str,
     /// What it means.
     pub about: &'static str,
+}
+
+impl Key {
+    /// The last part of the path (`eta` of `fluid.eta`).
+    pub fn name(&self) -> &'static str {
+        self.path.rsplit('.').next().unwrap_or(self.path)
+    }
+
+    /// The allowed values in words: the rule's, then the note.
+    pub fn allowed(&self) -> String {
+        format!("{}{}", self.rule.words(self.name()), self.note)
+    }
+
+    /// The section of the file the key is in (`fluid`), empty at the top.
+    pub fn section(&self) -> &'static str {
+        self.path.rsplit_once('.').map_or("", |(s, _)| s)
+    }
 }
 
 const fn key(
     path: &'static str,
     ty: &'static str,
     unit: &'static str,
-    allowed: &'static str,
+    rule: Rule,
+    note: &'static str,
     about: &'static str,
 ) -> Key {
     Key {
         path,
         ty,
         unit,
-        allowed,
+        rule,
+        note,
         about,
     }
+}
+
+/// The largest `u64` a key takes (TOML integers are `i64`).
+const I64_MAX: u64 = i64::MAX as u64;
+/// `x > 0`, finite.
+const POSITIVE: Rule = Rule::Real {
+    lo: Bound::Excl(0.0),
+    hi: Bound::Open,
+};
+/// `x >= 0`, finite.
+const NON_NEGATIVE: Rule = Rule::Real {
+    lo: Bound::Incl(0.0),
+    hi: Bound::Open,
+};
+/// Any finite real.
+const FINITE: Rule = Rule::Real {
+    lo: Bound::Open,
+    hi: Bound::Open,
+};
+/// Steps between outputs.
+const CADENCE: Rule = Rule::Int {
+    min: 0,
+    max: I64_MAX,
+};
+
+fn kernel_names() -> Vec<&'static str> {
+    sdpd::kernel::KernelKind::ALL
+        .iter()
+        .map(|k| k.name())
+        .collect()
+}
+
+fn noise_names() -> Vec<&'static str> {
+    sdpd::noise::NoiseVariant::ALL
+        .iter()
+        .map(|k| k.name())
+        .collect()
+}
+
+fn normal_names() -> Vec<&'static str> {
+    sdpd::noise::NormalMethod::ALL
+        .iter()
+        .map(|k| k.name())
+        .collect()
+}
+
+fn accuracy_names() -> Vec<&'static str> {
+    crate::accuracy::PRESETS.iter().map(|p| p.name).collect()
 }
 
 /// Every key, in file order.
@@ -38,286 +286,396 @@ pub const KEYS: &[Key] = &[
         "name",
         "string",
         "-",
-        "1 to 64 of a-z A-Z 0-9 . _ -",
+        Rule::Name,
+        "",
         "scene name; the default trace is out/<name>.mcap",
     ),
     key(
         "about",
         "string",
         "-",
-        "any one line (optional)",
+        Rule::Line,
+        " (optional)",
         "what the scene shows",
     ),
     key(
         "units",
         "string",
         "-",
-        "\"si\" or \"reduced\"",
+        Rule::Choice(&["si", "reduced"]),
+        "",
         "si: m, kg, s; reduced: dx = m = kT = rho0 = 1 (informational: the model is unit-free)",
     ),
-    key("dim", "integer", "-", "2 or 3", "dimension"),
+    key(
+        "dim",
+        "integer",
+        "-",
+        Rule::Int { min: 2, max: 3 },
+        "",
+        "dimension",
+    ),
     key(
         "steps",
         "integer",
         "-",
-        "0 to 2^63 - 1",
+        CADENCE,
+        "",
         "steps of a run (`sdpd run --steps` overrides)",
     ),
     key(
         "seed",
         "integer",
         "-",
-        "0 to 2^63 - 1",
+        CADENCE,
+        "",
         "seed of every random stream (jitter, velocities, noise)",
     ),
     key(
         "accuracy",
         "string",
         "-",
-        "(the presets of docs/tradeoffs.md, see `allowed_values`; optional)",
+        Rule::Named(accuracy_names),
+        "",
         "accuracy preset: sets noise.normals, time.dt_fraction, noise.variant, kernel.kind and kernel.support where the file leaves them out (keys given win); warns when the build lacks its precision or maths features",
     ),
     key(
         "box.n",
         "array of 3 integers",
         "-",
-        "each >= 1, n[2] = 1 in 2D, product <= 4294967295 and within memory",
+        Rule::Cross {
+            words: "each >= 1, n[2] = 1 in 2D, product <= 4294967295 and within memory",
+            bad: "[16, 0, 1]",
+        },
+        "",
         "lattice sites per axis; one particle per site; box lengths are n * dx",
     ),
-    key("box.dx", "float", "L", "> 0 and finite", "lattice spacing"),
+    key("box.dx", "float", "L", POSITIVE, "", "lattice spacing"),
     key(
         "box.jitter",
         "float",
         "dx",
-        "0 <= jitter < 0.5",
+        Rule::Real {
+            lo: Bound::Incl(0.0),
+            hi: Bound::Excl(0.5),
+        },
+        "",
         "uniform random offset of each coordinate, as a fraction of dx",
     ),
     key(
         "particles.kinds",
         "integer",
         "-",
-        "1 to 4",
+        Rule::Int {
+            min: 1,
+            max: sdpd::MAX_KINDS as u64,
+        },
+        "",
         "particle kinds in use",
     ),
     key(
         "particles.masses",
         "array of floats",
         "M",
-        "one per kind, each > 0 and finite",
+        POSITIVE,
+        ", one per kind",
         "mass of each kind",
     ),
     key(
         "particles.solvent_kind",
         "integer",
         "-",
-        "0 to kinds - 1",
+        Rule::Cross {
+            words: "0 to kinds - 1",
+            bad: "4",
+        },
+        "",
         "kind of the solvent particles",
     ),
     key(
         "particles.bead_kind",
         "integer",
         "-",
-        "0 to kinds - 1",
+        Rule::Cross {
+            words: "0 to kinds - 1",
+            bad: "4",
+        },
+        "",
         "kind of the chain beads",
     ),
     key(
         "kernel.kind",
         "string",
         "-",
-        "(the core's names, see `allowed_values`)",
+        Rule::Named(kernel_names),
+        "",
         "smoothing kernel (optional with accuracy)",
     ),
     key(
         "kernel.support",
         "float",
         "L",
-        "> 0, and every box length n * dx >= 3 * support",
+        Rule::Cross {
+            words: "> 0, and every box length n * dx >= 3 * support",
+            bad: "1e9",
+        },
+        "",
         "kernel support radius h (quintic: 3 h_s); optional with accuracy and its kernel (2.7 dx)",
     ),
     key(
         "eos.p0",
         "float",
         "M L^-1 T^-2",
-        "> 0 and finite; give p0 or c, not both",
+        POSITIVE,
+        "; give p0 or c, not both",
         "pressure scale of p = p0 (rho/rho0)^gamma + b",
     ),
     key(
         "eos.c",
         "float",
         "L T^-1",
-        "> 0 and finite; give p0 or c, not both",
+        POSITIVE,
+        "; give p0 or c, not both",
         "sound speed at rho0; sets p0 = rho0 c^2 / gamma",
     ),
     key(
         "eos.rho0",
         "float",
         "M L^-dim",
-        "> 0 and finite",
+        POSITIVE,
+        "",
         "reference mass density",
     ),
-    key("eos.gamma", "float", "-", "1 to 16", "EOS exponent"),
+    key(
+        "eos.gamma",
+        "float",
+        "-",
+        Rule::Real {
+            lo: Bound::Incl(1.0),
+            hi: Bound::Incl(16.0),
+        },
+        "",
+        "EOS exponent",
+    ),
     key(
         "eos.b",
         "float",
         "M L^-1 T^-2",
-        "finite",
+        FINITE,
+        "",
         "background pressure",
     ),
     key(
         "fluid.eta",
         "float",
         "M L^-1 T^-1 (3D)",
-        ">= 0 and finite",
+        NON_NEGATIVE,
+        "",
         "shear viscosity",
     ),
     key(
         "fluid.kt",
         "float",
         "M L^2 T^-2",
-        ">= 0 and finite",
+        NON_NEGATIVE,
+        "",
         "thermal energy kT (0 switches the noise off)",
     ),
     key(
         "noise.variant",
         "string",
         "-",
-        "(the core's names, see `allowed_values`)",
+        Rule::Named(noise_names),
+        "",
         "thermal-noise scheme (docs/model.md section 3); optional with accuracy",
     ),
     key(
         "noise.normals",
         "string",
         "-",
-        "(the core's names, see `allowed_values`)",
+        Rule::Named(normal_names),
+        "",
         "how normal deviates are made; optional with accuracy",
     ),
     key(
         "body.kind",
         "string",
         "-",
-        "\"none\", \"constant\" or \"reverse-poiseuille\"",
+        Rule::Choice(&["none", "constant", "reverse-poiseuille"]),
+        "",
         "body force; each particle feels m g",
     ),
     key(
         "body.g",
         "float, or array of 3 floats",
         "L T^-2",
-        "finite; a float for reverse-poiseuille (+g x below Ly/2, -g x above), [gx, gy, gz] for constant, absent for none",
+        Rule::Cross {
+            words: "finite; a float for reverse-poiseuille (+g x below Ly/2, -g x above), [gx, gy, gz] for constant, absent for none",
+            bad: "\"fast\"",
+        },
+        "",
         "acceleration",
     ),
     key(
         "chains.count",
         "integer",
         "-",
-        "0 to 4294967295; count * beads <= sites (spread: beads <= sites / count)",
+        Rule::Cross {
+            words: "0 to 4294967295; count * beads <= sites (spread: beads <= sites / count)",
+            bad: "4294967295",
+        },
+        "",
         "number of chains",
     ),
     key(
         "chains.beads",
         "integer",
         "-",
-        ">= 1 when count > 0",
+        Rule::Cross {
+            words: ">= 1 when count > 0",
+            bad: "0",
+        },
+        "",
         "beads per chain (lattice particles along the serpentine path)",
     ),
     key(
         "chains.k",
         "float",
         "M T^-2",
-        ">= 0 and finite",
+        NON_NEGATIVE,
+        "",
         "FENE spring constant",
     ),
     key(
         "chains.r0",
         "float",
         "L",
-        "> 0, and longer than every bond at the start",
+        Rule::Cross {
+            words: "> 0, and longer than every bond at the start",
+            bad: "0.5",
+        },
+        "",
         "FENE maximum extension R0",
     ),
     key(
         "chains.placement",
         "string",
         "-",
-        "\"spread\" or \"packed\"",
+        Rule::Choice(&["spread", "packed"]),
+        "",
         "spread: evenly along the lattice; packed: back to back from site 0",
     ),
     key(
         "time.dt",
         "float",
         "T",
-        "> 0, <= the binding time-step limit (unless --force); give dt or dt_fraction, not both",
+        Rule::Cross {
+            words: "> 0, <= the binding time-step limit (unless --force); give dt or dt_fraction, not both",
+            bad: "-1.0",
+        },
+        "",
         "time step",
     ),
     key(
         "time.dt_fraction",
         "float",
         "-",
-        "0 < dt_fraction <= 1; give dt or dt_fraction, not both",
+        Rule::Real {
+            lo: Bound::Excl(0.0),
+            hi: Bound::Incl(1.0),
+        },
+        "; give dt or dt_fraction, not both",
         "time step as a fraction of the binding limit at the start; with accuracy and neither dt nor dt_fraction, the preset's",
     ),
     key(
         "time.lambda",
         "float",
         "-",
-        "0 to 1",
+        Rule::Real {
+            lo: Bound::Incl(0.0),
+            hi: Bound::Incl(1.0),
+        },
+        "",
         "velocity-predictor lambda (0.5: velocity Verlet)",
     ),
     key(
         "output.frames_every",
         "integer",
         "steps",
-        "0 to 2^63 - 1 (0: no frames)",
+        CADENCE,
+        " (0: no frames)",
         "steps between /particles and /chains messages",
     ),
     key(
         "output.observe_every",
         "integer",
         "steps",
-        "0 to 2^63 - 1 (0: none)",
+        CADENCE,
+        " (0: none)",
         "steps between /observables and /profiles messages",
     ),
     key(
         "output.checkpoint_every",
         "integer",
         "steps",
-        "0 to 2^63 - 1 (0: only at the end)",
+        CADENCE,
+        " (0: only at the end)",
         "steps between checkpoints (the trace is flushed at each)",
     ),
     key(
         "output.profile_slabs",
         "integer",
         "-",
-        "1 to 100000",
+        Rule::Int {
+            min: 1,
+            max: 100_000,
+        },
+        "",
         "slabs of equal width along y in /profiles",
     ),
     key(
         "output.chains",
         "boolean",
         "-",
-        "true or false (optional, default false)",
+        Rule::Bool,
+        " (optional, default false)",
         "per chain unwrapped centre of mass `com` in /observables",
     ),
     key(
         "output.rouse_modes",
         "integer",
         "-",
-        "0 to 1000 (optional, default 0: none)",
+        Rule::Int {
+            min: 0,
+            max: MAX_ROUSE_MODES as u64,
+        },
+        " (optional, default 0: none)",
         "Rouse modes X_p, p = 1..P, per chain in /observables (`rouse`)",
     ),
     key(
         "output.structure_factor",
         "integer",
         "-",
-        "0 to 1000 (optional, default 0: none)",
+        Rule::Int {
+            min: 0,
+            max: MAX_WAVE_NUMBERS as u64,
+        },
+        " (optional, default 0: none)",
         "wave numbers of the single-chain S(k) per chain in /observables (`k`, `sk`), log-spaced from 2 pi / min(L) to 2 pi / dx",
     ),
     key(
         "output.stress",
         "boolean",
         "-",
-        "true or false (optional, default false)",
+        Rule::Bool,
+        " (optional, default false)",
         "Irving-Kirkwood tau_xy, N1, N2 per slab in /profiles (one extra force evaluation per observation)",
     ),
 ];
+
+/// Most Rouse modes per chain in a trace (`output.rouse_modes`).
+pub const MAX_ROUSE_MODES: u32 = 1000;
+/// Most wave numbers of `S(k)` in a trace (`output.structure_factor`).
+pub const MAX_WAVE_NUMBERS: u32 = 1000;
 
 /// The entry for `path`, ignoring an array index (`particles.masses[1]`).
 pub fn find(path: &str) -> Option<&'static Key> {
@@ -334,24 +692,19 @@ fn quoted(names: impl Iterator<Item = &'static str>) -> String {
     }
 }
 
-/// The names a key of the core's enums takes, from the core's own lists (so a
-/// variant added to the core shows up here): `"a", "b" or "c"`.
+/// The names a key of strings takes (`"a", "b" or "c"`), `None` for a key of
+/// other values.
 pub fn choices(path: &str) -> Option<String> {
-    use sdpd::kernel::KernelKind;
-    use sdpd::noise::{NoiseVariant, NormalMethod};
-    match path {
-        "kernel.kind" => Some(quoted(KernelKind::ALL.iter().map(|k| k.name()))),
-        "noise.variant" => Some(quoted(NoiseVariant::ALL.iter().map(|k| k.name()))),
-        "noise.normals" => Some(quoted(NormalMethod::ALL.iter().map(|k| k.name()))),
-        "accuracy" => Some(quoted(crate::accuracy::PRESETS.iter().map(|p| p.name))),
+    let k = find(path)?;
+    match k.rule {
+        Rule::Choice(_) | Rule::Named(_) => Some(k.rule.words(k.name())),
         _ => None,
     }
 }
 
 /// The allowed values of `path` in words.
 pub fn allowed_values(path: &str) -> Option<String> {
-    let base = path.split('[').next().unwrap_or(path);
-    choices(base).or_else(|| find(base).map(|k| k.allowed.to_string()))
+    find(path).map(Key::allowed)
 }
 
 /// `allowed <range>` for `path`, or an empty string for an unknown path.
@@ -359,6 +712,49 @@ pub fn allowed(path: &str) -> String {
     match allowed_values(path) {
         Some(a) => format!("allowed {a}"),
         None => String::new(),
+    }
+}
+
+/// The rule of `path` (`particles.masses[1]`: the rule of each mass).
+fn rule(path: &str) -> Rule {
+    find(path).map_or(FINITE, |k| k.rule)
+}
+
+/// `path = v is out of range: allowed ...`, the message of a refused value.
+fn refusal(path: &str, shown: impl std::fmt::Display) -> String {
+    format!("{path} = {shown} is out of range: {}", allowed(path))
+}
+
+/// Check an integer against the rule of `path`: `Err` holds the message.
+pub fn check_int(path: &str, v: u64) -> Result<u64, String> {
+    if rule(path).check_int(v) {
+        Ok(v)
+    } else {
+        Err(refusal(path, v))
+    }
+}
+
+/// Check a real against the rule of `path` (finite, within its bounds): `Err`
+/// holds the message.
+pub fn check_real(path: &str, v: f64) -> Result<f64, String> {
+    if rule(path).check_real(v) {
+        Ok(v)
+    } else {
+        Err(refusal(path, crate::number::num(v)))
+    }
+}
+
+/// Check a string against the rule of `path`: `Err` holds the message.
+pub fn check_str<'s>(path: &str, v: &'s str) -> Result<&'s str, String> {
+    if rule(path).check_str(v) {
+        Ok(v)
+    } else {
+        let shown = toml::Value::String(v.to_string());
+        let why = match rule(path) {
+            Rule::Choice(_) | Rule::Named(_) => "is unknown",
+            _ => "is invalid",
+        };
+        Err(format!("{path} = {shown} {why}: {}", allowed(path)))
     }
 }
 
@@ -371,9 +767,7 @@ pub fn markdown_table() -> String {
             k.path,
             k.ty,
             k.unit,
-            allowed_values(k.path)
-                .unwrap_or_default()
-                .replace('|', "\\|"),
+            k.allowed().replace('|', "\\|"),
             k.about
         );
     }
@@ -390,5 +784,37 @@ mod tests {
             choices("accuracy").unwrap(),
             "\"fast\", \"balanced\" or \"accurate\""
         );
+    }
+
+    #[test]
+    fn words_follow_the_rules() {
+        assert_eq!(allowed_values("dim").unwrap(), "2 or 3");
+        assert_eq!(allowed_values("steps").unwrap(), "0 to 2^63 - 1");
+        assert_eq!(allowed_values("box.jitter").unwrap(), "0 <= jitter < 0.5");
+        assert_eq!(allowed_values("box.dx").unwrap(), "> 0 and finite");
+        assert_eq!(allowed_values("eos.gamma").unwrap(), "1 to 16");
+        assert_eq!(
+            allowed_values("time.dt_fraction").unwrap(),
+            "0 < dt_fraction <= 1; give dt or dt_fraction, not both"
+        );
+    }
+
+    /// The value each rule offers as bad is refused by the rule's own check.
+    #[test]
+    fn every_bad_value_breaks_its_rule() {
+        for k in KEYS {
+            let bad = k.rule.bad_value().expect("a bad value");
+            let v: toml::Value = format!("x = {bad}").parse::<toml::Table>().unwrap()["x"].clone();
+            let refused = match (&k.rule, &v) {
+                (Rule::Cross { .. }, _) => true,
+                (_, toml::Value::Integer(i)) if *i < 0 => true,
+                (_, toml::Value::Integer(i)) => !k.rule.check_int(*i as u64),
+                (_, toml::Value::Float(x)) => !k.rule.check_real(*x),
+                (Rule::Bool, toml::Value::String(_)) => true,
+                (_, toml::Value::String(s)) => !k.rule.check_str(s),
+                _ => false,
+            };
+            assert!(refused, "{}: {bad}", k.path);
+        }
     }
 }

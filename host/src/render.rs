@@ -1,18 +1,21 @@
 //! Printing a [`Spec`] back as a complete, commented scene file, and the legacy
-//! hash of its physics text. Numbers are written so they parse back to the same bits
-//! ([`crate::number::real`]).
+//! hash of its physics text. The keys, their order and their comments come from
+//! the table of [`crate::keys`]; this module only knows each key's value. Numbers
+//! are written so they parse back to the same bits ([`crate::number::real`]).
 
+use crate::keys::{KEYS, Key};
 use crate::number::real;
 use crate::scenefile::{DtRule, Spec};
 use sdpd::BodyForce;
 use std::fmt::Write as _;
 
-fn choices(path: &str) -> String {
-    crate::keys::choices(path).unwrap_or_default()
-}
-
 fn s(x: &str) -> String {
     toml::Value::String(x.to_string()).to_string()
+}
+
+fn reals(xs: &[sdpd::Real]) -> String {
+    let v: Vec<String> = xs.iter().map(|&x| real(x)).collect();
+    format!("[{}]", v.join(", "))
 }
 
 struct Doc {
@@ -41,9 +44,114 @@ impl Doc {
     }
 }
 
-fn render(spec: &Spec, physics_only: bool) -> String {
+/// Whether a key describes the physics (the keys of [`physics_text`]): not the
+/// name, the about line, the steps, the accuracy preset or the outputs.
+fn is_physics(k: &Key) -> bool {
+    !matches!(k.path, "name" | "about" | "steps" | "accuracy") && k.section() != "output"
+}
+
+/// The value of key `k` in `spec` as TOML, or `None` when the file leaves it out
+/// (`eos.c` and `time.dt_fraction` are printed as the `eos.p0` and `time.dt` they
+/// set; `body.g` is absent for no body force; `accuracy` without a preset).
+fn value(spec: &Spec, k: &Key) -> Option<String> {
     let c = &spec.config;
     let l = &spec.lattice;
+    let o = &spec.output;
+    Some(match k.path {
+        "name" => s(&spec.name),
+        "about" => s(&spec.about),
+        "units" => s(spec.units.name()),
+        "dim" => c.dim.to_string(),
+        "steps" => spec.steps.to_string(),
+        "seed" => c.seed.to_string(),
+        "accuracy" => s(spec.accuracy?.name),
+        "box.n" => format!("[{}, {}, {}]", l.n[0], l.n[1], l.n[2]),
+        "box.dx" => real(l.dx),
+        "box.jitter" => real(l.jitter),
+        "particles.kinds" => c.kinds.to_string(),
+        "particles.masses" => reals(&c.masses[..c.kinds as usize]),
+        "particles.solvent_kind" => l.solvent_kind.to_string(),
+        "particles.bead_kind" => l.bead_kind.to_string(),
+        "kernel.kind" => s(c.kernel.name()),
+        "kernel.support" => real(c.support),
+        "eos.p0" => real(c.eos.p0),
+        "eos.rho0" => real(c.eos.rho0),
+        "eos.gamma" => real(c.eos.gamma),
+        "eos.b" => real(c.eos.b),
+        "fluid.eta" => real(c.eta),
+        "fluid.kt" => real(c.kt),
+        "noise.variant" => s(c.noise.name()),
+        "noise.normals" => s(c.normals.name()),
+        "body.kind" => s(match c.body {
+            BodyForce::None => "none",
+            BodyForce::Constant(_) => "constant",
+            BodyForce::ReversePoiseuille { .. } => "reverse-poiseuille",
+        }),
+        "body.g" => match c.body {
+            BodyForce::None => return None,
+            BodyForce::Constant(g) => reals(&[g[0], g[1], g[2]]),
+            BodyForce::ReversePoiseuille { g } => real(g),
+        },
+        "chains.count" => l.chains.to_string(),
+        "chains.beads" => l.beads.to_string(),
+        "chains.k" => real(c.fene.k),
+        "chains.r0" => real(c.fene.r0),
+        "chains.placement" => s(l.placement.name()),
+        "time.dt" => real(c.dt),
+        "time.lambda" => real(c.lambda),
+        "output.frames_every" => o.frames_every.to_string(),
+        "output.observe_every" => o.observe_every.to_string(),
+        "output.checkpoint_every" => o.checkpoint_every.to_string(),
+        "output.profile_slabs" => o.profile_slabs.to_string(),
+        "output.chains" => o.chains.to_string(),
+        "output.rouse_modes" => o.rouse_modes.to_string(),
+        "output.structure_factor" => o.structure_factor.to_string(),
+        "output.stress" => o.stress.to_string(),
+        // `eos.c`, `time.dt_fraction`: printed as what they set.
+        _ => return None,
+    })
+}
+
+/// The comment of key `k`: what it means, its unit and allowed values, with what
+/// the spec adds (where `eos.p0` and `time.dt` came from).
+fn comment(spec: &Spec, k: &Key) -> String {
+    let unit = if k.unit == "-" {
+        String::new()
+    } else {
+        format!(" [{}]", k.unit)
+    };
+    let base = format!("{}{unit}: {}", k.about, k.allowed());
+    match k.path {
+        "eos.p0" => match spec.eos_c {
+            Some(cs) => format!("{base}; from c = {}", real(cs)),
+            None => format!(
+                "{base}; sound speed c = {:.6}",
+                spec.config.eos.sound_speed()
+            ),
+        },
+        "time.dt" => match spec.dt_rule {
+            DtRule::Fraction(f) => {
+                format!("time step [T]; resolved from dt_fraction = {}", real(f))
+            }
+            DtRule::Explicit => {
+                "time step [T]; or dt_fraction = f (0 < f <= 1) of the binding limit".to_string()
+            }
+        },
+        _ => base,
+    }
+}
+
+/// A comment line at the head of a section.
+fn section_note(section: &str) -> Option<&'static str> {
+    match section {
+        "eos" => Some(
+            "p = p0 (rho/rho0)^gamma + b; give p0, or c (sound speed) for p0 = rho0 c^2 / gamma",
+        ),
+        _ => None,
+    }
+}
+
+fn render(spec: &Spec, physics_only: bool) -> String {
     let mut d = Doc {
         out: String::new(),
         comments: !physics_only,
@@ -52,209 +160,29 @@ fn render(spec: &Spec, physics_only: bool) -> String {
         "sdpd scene file: every key is required unless marked optional; docs/cli.md lists each",
     );
     d.comment("key with its type, unit and allowed range. Units: L, M, T of the `units` below.");
-    if !physics_only {
-        d.kv("name", s(&spec.name), "names the outputs: out/<name>.mcap");
-        d.kv("about", s(&spec.about), "optional");
-    }
-    d.kv(
-        "units",
-        s(spec.units.name()),
-        "\"si\" (m, kg, s) or \"reduced\" (dx = m = kT = rho0 = 1)",
-    );
-    d.kv("dim", c.dim.to_string(), "2 or 3");
-    if !physics_only {
-        d.kv(
-            "steps",
-            spec.steps.to_string(),
-            "steps of a run (sdpd run --steps overrides)",
-        );
-    }
-    d.kv("seed", c.seed.to_string(), "seed of every random stream");
-    if !physics_only {
-        match spec.accuracy {
-            Some(a) => d.kv(
-                "accuracy",
-                s(a.name),
-                &format!(
-                    "optional, {}: fills unset numerics, keys given win",
-                    choices("accuracy")
-                ),
-            ),
-            None => d.comment(&format!(
-                "{:<26} # optional: {} (docs/tradeoffs.md)",
-                "accuracy = \"balanced\"",
-                choices("accuracy")
-            )),
+    let mut section = "";
+    for k in KEYS.iter().filter(|k| !physics_only || is_physics(k)) {
+        let Some(v) = value(spec, k) else {
+            if k.path == "accuracy" {
+                d.comment(&format!(
+                    "{:<26} # optional: {} (docs/tradeoffs.md)",
+                    "accuracy = \"balanced\"",
+                    k.rule.words(k.name())
+                ));
+            }
+            continue;
+        };
+        if k.section() != section {
+            section = k.section();
+            d.table(section);
+            if let Some(n) = section_note(section) {
+                d.comment(n);
+            }
         }
-    }
-
-    d.table("box");
-    d.kv(
-        "n",
-        format!("[{}, {}, {}]", l.n[0], l.n[1], l.n[2]),
-        "lattice sites per axis, one particle each; box = n * dx",
-    );
-    d.kv("dx", real(l.dx), "lattice spacing [L]");
-    d.kv(
-        "jitter",
-        real(l.jitter),
-        "random offset per coordinate, fraction of dx, 0 to < 0.5",
-    );
-
-    d.table("particles");
-    d.kv("kinds", c.kinds.to_string(), "1 to 4");
-    let masses: Vec<String> = c.masses[..c.kinds as usize]
-        .iter()
-        .map(|&m| real(m))
-        .collect();
-    d.kv(
-        "masses",
-        format!("[{}]", masses.join(", ")),
-        "mass of each kind [M]",
-    );
-    d.kv("solvent_kind", l.solvent_kind.to_string(), "");
-    d.kv("bead_kind", l.bead_kind.to_string(), "");
-
-    d.table("kernel");
-    d.kv("kind", s(c.kernel.name()), &choices("kernel.kind"));
-    d.kv(
-        "support",
-        real(c.support),
-        "support radius [L]; box >= 3 * support per axis",
-    );
-
-    d.table("eos");
-    d.comment("p = p0 (rho/rho0)^gamma + b; give p0, or c (sound speed) for p0 = rho0 c^2 / gamma");
-    let c_note = match spec.eos_c {
-        Some(cs) if !physics_only => format!("from c = {}", real(cs)),
-        _ => format!("sound speed c = {:.6}", c.eos.sound_speed()),
-    };
-    d.kv("p0", real(c.eos.p0), &format!("[M L^-1 T^-2]; {c_note}"));
-    d.kv("rho0", real(c.eos.rho0), "reference mass density");
-    d.kv("gamma", real(c.eos.gamma), "1 to 16");
-    d.kv("b", real(c.eos.b), "background pressure");
-
-    d.table("fluid");
-    d.kv("eta", real(c.eta), "shear viscosity, >= 0");
-    d.kv(
-        "kt",
-        real(c.kt),
-        "thermal energy kT, >= 0 (0: no noise) [M L^2 T^-2]",
-    );
-
-    d.table("noise");
-    d.kv("variant", s(c.noise.name()), &choices("noise.variant"));
-    d.kv("normals", s(c.normals.name()), &choices("noise.normals"));
-
-    d.table("body");
-    match c.body {
-        BodyForce::None => d.kv(
-            "kind",
-            s("none"),
-            "\"none\", \"constant\" (g = [gx, gy, gz]) or \"reverse-poiseuille\" (g = number)",
-        ),
-        BodyForce::Constant(g) => {
-            d.kv(
-                "kind",
-                s("constant"),
-                "\"none\", \"constant\" or \"reverse-poiseuille\"",
-            );
-            d.kv(
-                "g",
-                format!("[{}, {}, {}]", real(g[0]), real(g[1]), real(g[2])),
-                "acceleration [L T^-2]",
-            );
-        }
-        BodyForce::ReversePoiseuille { g } => {
-            d.kv(
-                "kind",
-                s("reverse-poiseuille"),
-                "\"none\", \"constant\" or \"reverse-poiseuille\"",
-            );
-            d.kv(
-                "g",
-                real(g),
-                "acceleration [L T^-2]: +g x below Ly/2, -g x above",
-            );
-        }
-    }
-
-    d.table("chains");
-    d.kv("count", l.chains.to_string(), "number of chains");
-    d.kv("beads", l.beads.to_string(), "beads per chain");
-    d.kv("k", real(c.fene.k), "FENE spring constant [M T^-2]");
-    d.kv(
-        "r0",
-        real(c.fene.r0),
-        "FENE maximum extension R0 [L], above every bond at the start",
-    );
-    d.kv(
-        "placement",
-        s(l.placement.name()),
-        "\"spread\" or \"packed\"",
-    );
-
-    d.table("time");
-    let dt_note = match spec.dt_rule {
-        DtRule::Fraction(f) if !physics_only => {
-            format!("[T]; resolved from dt_fraction = {}", real(f))
-        }
-        _ => "[T]; or dt_fraction = f (0 < f <= 1) of the binding limit".to_string(),
-    };
-    d.kv("dt", real(c.dt), &dt_note);
-    d.kv(
-        "lambda",
-        real(c.lambda),
-        "velocity predictor, 0 to 1 (0.5: velocity Verlet)",
-    );
-
-    if !physics_only {
-        let o = &spec.output;
-        d.table("output");
-        d.kv(
-            "frames_every",
-            o.frames_every.to_string(),
-            "steps between /particles and /chains (0: none)",
-        );
-        d.kv(
-            "observe_every",
-            o.observe_every.to_string(),
-            "steps between /observables and /profiles (0: none)",
-        );
-        d.kv(
-            "checkpoint_every",
-            o.checkpoint_every.to_string(),
-            "steps between checkpoints (0: only at the end)",
-        );
-        d.kv(
-            "profile_slabs",
-            o.profile_slabs.to_string(),
-            "slabs along y in /profiles",
-        );
-        d.kv(
-            "chains",
-            o.chains.to_string(),
-            "per chain centre of mass in /observables (optional)",
-        );
-        d.kv(
-            "rouse_modes",
-            o.rouse_modes.to_string(),
-            "Rouse modes X_1..X_P per chain in /observables (optional, 0: none)",
-        );
-        d.kv(
-            "structure_factor",
-            o.structure_factor.to_string(),
-            "wave numbers of S(k) per chain in /observables (optional, 0: none)",
-        );
-        d.kv(
-            "stress",
-            o.stress.to_string(),
-            "tau_xy, N1, N2 per slab in /profiles (optional)",
-        );
+        d.kv(k.name(), v, &comment(spec, k));
     }
     d.out.trim_start().to_string()
 }
-
 /// The complete scene file of `spec`, with comments. For a spec whose time step
 /// was given as a fraction, call this after resolving it: `dt` is written out.
 pub fn to_toml(spec: &Spec) -> String {

@@ -22,10 +22,7 @@ use serde::Deserialize;
 pub use validate::MAX_CELLS;
 use validate::validate;
 
-/// Most Rouse modes per chain in a trace (`output.rouse_modes`).
-pub const MAX_ROUSE_MODES: u32 = 1000;
-/// Most wave numbers of `S(k)` in a trace (`output.structure_factor`).
-pub const MAX_WAVE_NUMBERS: u32 = 1000;
+pub use crate::keys::{MAX_ROUSE_MODES, MAX_WAVE_NUMBERS};
 
 /// How the time step is given.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,18 +1,25 @@
-//! From the parsed file to a [`Spec`]: every key checked against its range (the
-//! messages name the key, its value and the allowed values of [`crate::keys`]),
-//! the accuracy preset's defaults filled in, and the core's own parameter check.
+//! From the parsed file to a [`Spec`]: every scalar key checked against its rule
+//! in [`crate::keys`] (the messages name the key, its value and the allowed values
+//! the rule puts in words), the rules across keys checked here, the accuracy
+//! preset's defaults filled in, and the core's own parameter check.
 
 use super::*;
 
-fn finite(src: &Source, path: &str, v: f64) -> Result<Real> {
-    if v.is_finite() {
-        Ok(v as Real)
-    } else {
-        Err(src.bad(
-            path,
-            format!("{path} = {v} is not finite: {}", keys::allowed(path)),
-        ))
-    }
+/// A real checked against the rule of `path`.
+fn real(src: &Source, path: &str, v: f64) -> Result<Real> {
+    keys::check_real(path, v)
+        .map(|v| v as Real)
+        .map_err(|m| src.bad(path, m))
+}
+
+/// An integer checked against the rule of `path`.
+fn int(src: &Source, path: &str, v: u64) -> Result<u64> {
+    keys::check_int(path, v).map_err(|m| src.bad(path, m))
+}
+
+/// A string checked against the rule of `path`.
+fn text<'s>(src: &Source, path: &str, v: &'s str) -> Result<&'s str> {
+    keys::check_str(path, v).map_err(|m| src.bad(path, m))
 }
 
 fn choose<T: Copy>(
@@ -22,6 +29,7 @@ fn choose<T: Copy>(
     all: &[T],
     name_of: fn(T) -> &'static str,
 ) -> Result<T> {
+    let name = text(src, path, name)?;
     all.iter()
         .copied()
         .find(|&x| name_of(x) == name)
@@ -34,42 +42,15 @@ fn choose<T: Copy>(
 }
 
 pub(super) fn validate(f: File, src: &Source) -> Result<Spec> {
-    let name_ok = !f.name.is_empty()
-        && f.name.len() <= 64
-        && f.name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-'))
-        && !f.name.starts_with('.');
-    if !name_ok {
-        return Err(src.bad(
-            "name",
-            format!("name = {:?} is invalid: {}", f.name, keys::allowed("name")),
-        ));
-    }
-    if f.about.contains('\n') {
-        return Err(src.bad("about", "about has a line break: allowed any one line"));
-    }
-    let units = match f.units.as_str() {
+    text(src, "name", &f.name)?;
+    text(src, "about", &f.about)?;
+    let units = match text(src, "units", &f.units)? {
         "si" => Units::Si,
-        "reduced" => Units::Reduced,
-        other => {
-            return Err(src.bad(
-                "units",
-                format!("units = \"{other}\" is unknown: {}", keys::allowed("units")),
-            ));
-        }
+        _ => Units::Reduced,
     };
-    if f.dim != 2 && f.dim != 3 {
-        return Err(src.bad(
-            "dim",
-            format!("dim = {} is out of range: allowed 2 or 3", f.dim),
-        ));
-    }
-    for (v, p) in [(f.steps, "steps"), (f.seed, "seed")] {
-        if v > i64::MAX as u64 {
-            return Err(src.bad(p, format!("{p} = {v}: {}", keys::allowed(p))));
-        }
-    }
+    int(src, "dim", f.dim as u64)?;
+    int(src, "steps", f.steps)?;
+    int(src, "seed", f.seed)?;
     let n = f.lattice.n;
     for a in 0..3 {
         if n[a] == 0 {
@@ -101,15 +82,10 @@ pub(super) fn validate(f: File, src: &Source) -> Result<Spec> {
             ),
         ));
     }
-    let dx = finite(src, "box.dx", f.lattice.dx)?;
-    let jitter = finite(src, "box.jitter", f.lattice.jitter)?;
+    let dx = real(src, "box.dx", f.lattice.dx)?;
+    let jitter = real(src, "box.jitter", f.lattice.jitter)?;
     let kinds = f.particles.kinds;
-    if !(1..=MAX_KINDS as u8).contains(&kinds) {
-        return Err(src.bad(
-            "particles.kinds",
-            format!("particles.kinds = {kinds} is out of range: allowed 1 to {MAX_KINDS}"),
-        ));
-    }
+    int(src, "particles.kinds", kinds as u64)?;
     if f.particles.masses.len() != kinds as usize {
         return Err(src.bad(
             "particles.masses",
@@ -121,7 +97,7 @@ pub(super) fn validate(f: File, src: &Source) -> Result<Spec> {
     }
     let mut masses = [1.0 as Real; MAX_KINDS];
     for (i, &m) in f.particles.masses.iter().enumerate() {
-        masses[i] = finite(src, &format!("particles.masses[{i}]"), m)?;
+        masses[i] = real(src, &format!("particles.masses[{i}]"), m)?;
     }
     for (k, p) in [
         (f.particles.solvent_kind, "particles.solvent_kind"),
@@ -136,7 +112,7 @@ pub(super) fn validate(f: File, src: &Source) -> Result<Spec> {
     }
     let acc = match &f.accuracy {
         None => None,
-        Some(name) => Some(accuracy::find(name).ok_or_else(|| {
+        Some(name) => Some(accuracy::find(text(src, "accuracy", name)?).ok_or_else(|| {
             src.bad(
                 "accuracy",
                 format!(
@@ -152,7 +128,7 @@ pub(super) fn validate(f: File, src: &Source) -> Result<Spec> {
         (None, None) => return Err(missing(src, "kernel.kind")),
     };
     let support = match (f.kernel.support, acc) {
-        (Some(h), _) => finite(src, "kernel.support", h)?,
+        (Some(h), _) => real(src, "kernel.support", h)?,
         (None, Some(a)) if a.kernel == kernel => a.support_dx * dx,
         (None, Some(a)) => {
             return Err(src.bad(
@@ -168,21 +144,12 @@ pub(super) fn validate(f: File, src: &Source) -> Result<Spec> {
         }
         (None, None) => return Err(missing(src, "kernel.support")),
     };
-    let rho0 = finite(src, "eos.rho0", f.eos.rho0)?;
-    let gamma = finite(src, "eos.gamma", f.eos.gamma)?;
+    let rho0 = real(src, "eos.rho0", f.eos.rho0)?;
+    let gamma = real(src, "eos.gamma", f.eos.gamma)?;
     let (p0, eos_c) = match (f.eos.p0, f.eos.c) {
-        (Some(p0), None) => (finite(src, "eos.p0", p0)?, None),
+        (Some(p0), None) => (real(src, "eos.p0", p0)?, None),
         (None, Some(c)) => {
-            let c = finite(src, "eos.c", c)?;
-            if c <= 0.0 {
-                return Err(src.bad(
-                    "eos.c",
-                    format!(
-                        "eos.c = {} is out of range: allowed > 0 and finite",
-                        crate::number::num(c as f64)
-                    ),
-                ));
-            }
+            let c = real(src, "eos.c", c)?;
             (Eos::p0_for_sound_speed(rho0, c, gamma), Some(c))
         }
         (Some(_), Some(_)) => {
@@ -198,7 +165,7 @@ pub(super) fn validate(f: File, src: &Source) -> Result<Spec> {
             ));
         }
     };
-    let b = finite(src, "eos.b", f.eos.b)?;
+    let b = real(src, "eos.b", f.eos.b)?;
     let noise = match (&f.noise.variant, acc) {
         (Some(v), _) => choose(
             src,
@@ -234,18 +201,9 @@ pub(super) fn validate(f: File, src: &Source) -> Result<Spec> {
         (dt, fr, _) => (dt, fr),
     };
     let (dt, dt_rule) = match time_dt {
-        (Some(dt), None) => (finite(src, "time.dt", dt)?, DtRule::Explicit),
+        (Some(dt), None) => (real(src, "time.dt", dt)?, DtRule::Explicit),
         (None, Some(fr)) => {
-            let fr = finite(src, "time.dt_fraction", fr)?;
-            if !(fr > 0.0 && fr <= 1.0) {
-                return Err(src.bad(
-                    "time.dt_fraction",
-                    format!(
-                        "time.dt_fraction = {} is out of range: allowed 0 < dt_fraction <= 1",
-                        crate::number::num(fr as f64)
-                    ),
-                ));
-            }
+            let fr = real(src, "time.dt_fraction", fr)?;
             // Provisional: any valid step; the run resolves it from the limits.
             (1.0, DtRule::Fraction(fr))
         }
@@ -262,37 +220,17 @@ pub(super) fn validate(f: File, src: &Source) -> Result<Spec> {
             ));
         }
     };
-    let lambda = finite(src, "time.lambda", f.time.lambda)?;
+    let lambda = real(src, "time.lambda", f.time.lambda)?;
     let out = &f.output;
     for (v, p) in [
         (out.frames_every, "output.frames_every"),
         (out.observe_every, "output.observe_every"),
         (out.checkpoint_every, "output.checkpoint_every"),
+        (out.profile_slabs as u64, "output.profile_slabs"),
+        (out.rouse_modes as u64, "output.rouse_modes"),
+        (out.structure_factor as u64, "output.structure_factor"),
     ] {
-        if v > i64::MAX as u64 {
-            return Err(src.bad(p, format!("{p} = {v}: {}", keys::allowed(p))));
-        }
-    }
-    if !(1..=100_000).contains(&out.profile_slabs) {
-        return Err(src.bad(
-            "output.profile_slabs",
-            format!(
-                "output.profile_slabs = {}: allowed 1 to 100000",
-                out.profile_slabs
-            ),
-        ));
-    }
-    for (v, p, max) in [
-        (out.rouse_modes, "output.rouse_modes", MAX_ROUSE_MODES),
-        (
-            out.structure_factor,
-            "output.structure_factor",
-            MAX_WAVE_NUMBERS,
-        ),
-    ] {
-        if v > max {
-            return Err(src.bad(p, format!("{p} = {v}: {}", keys::allowed(p))));
-        }
+        int(src, p, v)?;
     }
     let lattice = Lattice {
         n,
@@ -311,14 +249,14 @@ pub(super) fn validate(f: File, src: &Source) -> Result<Spec> {
         kernel,
         support,
         eos: Eos { p0, rho0, gamma, b },
-        eta: finite(src, "fluid.eta", f.fluid.eta)?,
-        kt: finite(src, "fluid.kt", f.fluid.kt)?,
+        eta: real(src, "fluid.eta", f.fluid.eta)?,
+        kt: real(src, "fluid.kt", f.fluid.kt)?,
         noise,
         normals,
         body,
         fene: Fene {
-            k: finite(src, "chains.k", f.chains.k)?,
-            r0: finite(src, "chains.r0", f.chains.r0)?,
+            k: real(src, "chains.k", f.chains.k)?,
+            r0: real(src, "chains.r0", f.chains.r0)?,
         },
         kinds,
         masses,
@@ -381,7 +319,7 @@ fn body_force(src: &Source, b: &Body) -> Result<BodyForce> {
         )),
         ("reverse-poiseuille", Some(g)) => match number(g) {
             Some(x) => Ok(BodyForce::ReversePoiseuille {
-                g: finite(src, p, x)?,
+                g: real(src, p, x)?,
             }),
             None => Err(src.bad(
                 p,
@@ -395,7 +333,7 @@ fn body_force(src: &Source, b: &Body) -> Result<BodyForce> {
                 Some(xs) if xs.len() == 3 => {
                     let mut v = Vec3::zeros();
                     for i in 0..3 {
-                        v[i] = finite(src, &format!("body.g[{i}]"), xs[i])?;
+                        v[i] = real(src, &format!("body.g[{i}]"), xs[i])?;
                     }
                     Ok(BodyForce::Constant(v))
                 }
