@@ -7,6 +7,7 @@ use crate::error::{Failure, Result};
 use crate::scenefile::{DtRule, Source, Spec, file_key};
 use sdpd::HeapStore;
 use sdpd::preset::SetupError;
+use sdpd::scene::SceneError;
 use sdpd::{BodyForce, BuildError, Limits, Params, Sim, Sizes};
 
 /// Bytes of host-side buffers per particle on top of the core's storage (trace
@@ -109,8 +110,36 @@ pub fn sizes_within(spec: &Spec, src: &Source, limit: u64) -> Result<Sizes> {
 pub fn setup_failure(e: &SetupError, spec: &Spec, src: &Source) -> Failure {
     match e {
         SetupError::Param(p) => crate::scenefile::param_failure(p, spec, src),
-        SetupError::Scene(s) => src.bad("chains.count", s),
+        SetupError::Scene(s) => scene_failure(s, spec, src),
         SetupError::Build(b) => build_failure(b, spec, src),
+    }
+}
+
+/// Map a lattice error onto the scene file: a wall surface off the lattice names
+/// its key, a chain on wall sites the chains.
+fn scene_failure(e: &SceneError, spec: &Spec, src: &Source) -> Failure {
+    match (*e, spec.config.walls) {
+        (SceneError::WallOffLattice { y }, Some(w)) => {
+            let key = if y == w.lo as f64 { "walls.lo" } else { "walls.hi" };
+            src.bad(
+                key,
+                format!(
+                    "{key} = {} is not on a lattice plane: allowed a whole number of box.dx = {}",
+                    crate::number::num(y),
+                    crate::number::real(spec.lattice.dx)
+                ),
+            )
+        }
+        (SceneError::ChainInWall { chain }, Some(w)) => src.bad(
+            "chains.count",
+            format!(
+                "chains.count = {}: chain {chain} has beads on wall sites: allowed chains within the fluid, walls.lo = {} <= y < walls.hi = {} (fewer or shorter chains, or chains.placement = \"packed\")",
+                spec.lattice.chains,
+                crate::number::real(w.lo),
+                crate::number::real(w.hi)
+            ),
+        ),
+        _ => src.bad("chains.count", e),
     }
 }
 
@@ -134,6 +163,13 @@ pub fn build_failure(e: &BuildError, spec: &Spec, src: &Source) -> Failure {
         BuildError::Step(s) => src.bad(
             "time.dt",
             format!("the initial forces failed: {s}; check the parameters and the time step"),
+        ),
+        BuildError::Wall { id, rule } => src.bad(
+            "walls.kind",
+            format!(
+                "walls.kind = {}: particle {id}: {rule}",
+                spec.config.walls.map_or(0, |w| w.kind)
+            ),
         ),
         other => Failure::input(format!("{}: cannot build the scene: {other}", src.origin)),
     }

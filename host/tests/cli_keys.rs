@@ -5,16 +5,34 @@ mod common;
 use common::*;
 use sdpd_cli::keys::KEYS;
 
+/// The overrides that give golden a valid optional section, for its keys' tests.
+fn section_base(section: &str) -> &'static [&'static str] {
+    match section {
+        "walls" => &[
+            "particles.kinds=3",
+            "particles.masses=[1.0, 1.5, 1.0]",
+            "chains.count=0",
+            "walls.kind=2",
+            "walls.lo=3.0",
+            "walls.hi=7.0",
+        ],
+        "shear" => &["box.n=[12, 10, 11]", "shear.gamma_dot=0.05"],
+        _ => &[],
+    }
+}
+
 #[test]
 fn every_key_refuses_a_value_outside_its_rule() {
     let d = scratch();
     for k in KEYS {
         let bad = k.rule.bad_value().expect("a bad value");
         let set = format!("{}={bad}", k.path);
-        let o = sdpd(
-            d.path(),
-            &["check", "golden", "--set", &set, "--trial-steps", "0"],
-        );
+        let mut args = vec!["check", "golden", "--trial-steps", "0"];
+        for base in section_base(k.section()) {
+            args.extend(["--set", base]);
+        }
+        args.extend(["--set", &set]);
+        let o = sdpd(d.path(), &args);
         let e = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "--set {set}: {e}");
         assert!(e.contains(k.path), "--set {set} does not name the key: {e}");

@@ -61,6 +61,69 @@ pub fn lambda_note(lambda: f64, ratio: f64) -> String {
     }
 }
 
+/// The faster wall's speed over the sound speed.
+fn wall_mach(w: &sdpd::Walls, c: &sdpd::Config) -> f64 {
+    let u = crate::error::fmax(w.u_lo.abs() as f64, w.u_hi.abs() as f64);
+    u / c.eos.sound_speed() as f64
+}
+
+/// The walls in one line: their particles, the fluid's span and the wall speeds
+/// against the sound speed (the sound limit already counts them: `|v|max`).
+fn walls_line(w: &sdpd::Walls, sim: &sdpd::Sim<'_>) -> String {
+    let c = sim.params().config();
+    let n = sim.kinds().iter().filter(|&&k| k == w.kind).count();
+    format!(
+        "kind {}: {n} wall particles of {} ({:.1}%), fluid {} <= y < {}; u_lo = {}, u_hi = {} (Mach {:.4} of c = {:.4e}; in |v|max of the sound limit); extrapolation {}",
+        w.kind,
+        sim.len(),
+        100.0 * n as f64 / sim.len().max(1) as f64,
+        crate::number::real(w.lo),
+        crate::number::real(w.hi),
+        crate::number::real(w.u_lo),
+        crate::number::real(w.u_hi),
+        wall_mach(w, c),
+        c.eos.sound_speed(),
+        if w.extrapolate { "on" } else { "off" }
+    )
+}
+
+/// Lees-Edwards shear in one line, and the sound limit with the largest shear
+/// speed `gamma_dot Ly / 2` added to `|v|max` (the core's start limits count
+/// only the initial velocities and a body-force flow).
+fn shear_line(gamma_dot: Real, sim: &sdpd::Sim<'_>, dt: Real) -> (String, Real) {
+    let c = sim.params().config();
+    let v = gamma_dot.abs() * c.box_len[1] / 2.0;
+    let cs = c.eos.sound_speed();
+    let lim = 0.25 * c.dx / (cs + sim.start_speed() + v);
+    let line = format!(
+        "gamma_dot = {}: strain per step gamma_dot dt = {:.4e}; largest shear speed gamma_dot Ly / 2 = {:.4e} (Mach {:.4}); sound limit with it {}: dt is {:.3} of it",
+        crate::number::real(gamma_dot),
+        (gamma_dot * dt).abs(),
+        v,
+        v / cs,
+        fmt_limit(lim),
+        dt / lim
+    );
+    (line, lim)
+}
+
+/// What walls and shear cost: the wall particles are in every pair pass but not
+/// integrated; shear adds the pass of the pairs across the sliding boundary.
+fn boundary_cost(sim: &sdpd::Sim<'_>, c: &sdpd::Config) -> String {
+    let walls = c
+        .walls
+        .map_or(0, |w| sim.kinds().iter().filter(|&&k| k == w.kind).count());
+    let what = match (c.walls.is_some(), c.shear.is_some()) {
+        (true, _) => format!(
+            "{walls} wall particles take part in every pair pass (their share of the particles is their share of the pair work); they are not integrated"
+        ),
+        _ => "one extra pass over the pairs across the sliding boundary each step".to_string(),
+    };
+    format!(
+        "{what}; scenes without walls or shear ran at 1.00x (noise on) and 1.04x (kT = 0) the speed of the build before walls and shear existed, within the 5-10% scatter (docs/performance.md, Cost of walls and shear)"
+    )
+}
+
 /// Run `sdpd check`.
 pub fn cmd_check(a: &CheckArgs) -> Result<()> {
     let sets = a.scene_args.sets(None)?;
@@ -127,6 +190,17 @@ pub fn cmd_check(a: &CheckArgs) -> Result<()> {
         fmt_limit(limits.fene),
         sim.max_bond_length()
     );
+    if let Some(w) = c.walls {
+        println!("walls      {}", walls_line(&w, &sim));
+    }
+    let shear_limit = c.shear.map(|le| {
+        let (line, lim) = shear_line(le.gamma_dot, &sim, dt);
+        println!("shear      {line}");
+        lim
+    });
+    if c.walls.is_some() || c.shear.is_some() {
+        println!("cost       {}", boundary_cost(&sim, c));
+    }
     println!(
         "binding    {bname} {}: dt is {:.3} of it",
         fmt_limit(blim),
@@ -172,6 +246,23 @@ pub fn cmd_check(a: &CheckArgs) -> Result<()> {
             crate::number::real(dt),
             fmt_limit(blim)
         ));
+    }
+    if let Some(lim) = shear_limit
+        && dt > lim
+    {
+        warnings.push(format!(
+            "time.dt = {} is above the sound limit {} with the shear speed gamma_dot Ly / 2 counted: lower time.dt or shear.gamma_dot",
+            crate::number::real(dt),
+            fmt_limit(lim)
+        ));
+    }
+    if let Some(w) = c.walls {
+        let mach = wall_mach(&w, c);
+        if mach > 0.1 {
+            warnings.push(format!(
+                "the wall speed is Mach {mach:.3} of the sound speed: above 0.1 the fluid is visibly compressible (density varies as Mach^2)"
+            ));
+        }
     }
     warnings.extend(map_warnings);
     warnings.extend(spec.accuracy.and_then(|a| a.build_warning()));

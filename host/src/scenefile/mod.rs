@@ -7,6 +7,7 @@ use crate::error::{Failure, Result};
 use crate::keys;
 pub use crate::source::Source;
 
+mod boundary;
 mod keymap;
 mod validate;
 
@@ -179,6 +180,8 @@ struct File {
     #[serde(default)]
     noise: NoiseT,
     body: Body,
+    walls: Option<WallsT>,
+    shear: Option<ShearT>,
     chains: Chains,
     time: Time,
     output: OutputT,
@@ -237,6 +240,28 @@ struct NoiseT {
 struct Body {
     kind: String,
     g: Option<toml::Value>,
+}
+
+/// The optional `[walls]` section.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct WallsT {
+    kind: u8,
+    lo: f64,
+    hi: f64,
+    #[serde(default)]
+    u_lo: f64,
+    #[serde(default)]
+    u_hi: f64,
+    #[serde(default)]
+    extrapolate: bool,
+}
+
+/// The optional `[shear]` section.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ShearT {
+    gamma_dot: f64,
 }
 
 #[derive(Deserialize)]
@@ -357,22 +382,31 @@ pub fn parse(origin: &str, text: &str, sets: &[(String, toml::Value)]) -> Result
         file
     } else {
         let mut table: toml::Table = text.parse().map_err(|e| src.serde_error(&e))?;
+        // The file after each override: a failure is blamed on the override after
+        // the last state that read, so that an error names the one at fault while
+        // a section can be built up over several overrides (`--set walls.kind=2
+        // --set walls.lo=3 ...`).
+        let mut blame = None;
         let mut last = None;
         for (k, v) in sets {
             set_in(&mut table, k, v.clone());
             src.overridden.push(k.clone());
-            // Check after each override, so that an error names the one at fault.
             match File::deserialize(toml::Value::Table(table.clone())) {
-                Ok(f) => last = Some(f),
-                Err(e) => {
-                    let msg = e.message().trim().to_string();
-                    let allowed = keys::allowed(k);
-                    return Err(Failure::input(format!(
-                        "{}: --set {k}={v}: {msg}; {allowed}",
-                        src.origin
-                    )));
+                Ok(f) => {
+                    blame = None;
+                    last = Some(f);
                 }
+                Err(e) if blame.is_none() => blame = Some((k, v, e)),
+                Err(_) => {}
             }
+        }
+        if let Some((k, v, e)) = blame {
+            let msg = e.message().trim().to_string();
+            let allowed = keys::allowed(k);
+            return Err(Failure::input(format!(
+                "{}: --set {k}={v}: {msg}; {allowed}",
+                src.origin
+            )));
         }
         last.unwrap_or(file)
     };

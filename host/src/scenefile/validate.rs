@@ -242,6 +242,14 @@ pub(super) fn validate(f: File, src: &Source) -> Result<Spec> {
         beads: f.chains.beads,
         placement,
     };
+    let walls = super::boundary::walls(src, f.walls.as_ref(), kinds, &lattice)?;
+    let shear = super::boundary::shear(
+        src,
+        f.shear.as_ref(),
+        walls.is_some(),
+        lattice.box_len()[0],
+        support,
+    )?;
     let config = Config {
         dim: f.dim,
         box_len: lattice.box_len(),
@@ -263,8 +271,8 @@ pub(super) fn validate(f: File, src: &Source) -> Result<Spec> {
         dt,
         lambda,
         seed: f.seed,
-        walls: None,
-        shear: None,
+        walls,
+        shear,
     };
     let spec = Spec {
         name: f.name,
