@@ -7,7 +7,7 @@ use crate::eos::Eos;
 use crate::fene::Fene;
 use crate::kernel::KernelKind;
 use crate::noise::{NoiseVariant, NormalMethod};
-use crate::params::{BodyForce, Config, MAX_KINDS};
+use crate::params::{BodyForce, Config, LeesEdwards, MAX_KINDS, Walls};
 use crate::scene::{Lattice, Placement};
 
 /// Physical units of a scene (informational: the core is unit-agnostic).
@@ -149,7 +149,7 @@ const RPF_BOX: [u32; 3] = [29, 73, 15];
 const RPF_G: BodyForce = BodyForce::ReversePoiseuille { g: 6.12 };
 
 /// Every built-in scene; the first is the default.
-pub const PRESETS: [Scene; 11] = [
+pub const PRESETS: [Scene; 15] = [
     Scene {
         name: "default",
         about: "2D polymer solution (24 chains of 12 beads) in reverse-Poiseuille flow, reduced units",
@@ -274,7 +274,96 @@ pub const PRESETS: [Scene; 11] = [
         lattice: lattice([9, 10, 11], 1.0, 3, 7, Placement::Spread),
         steps: 200,
     },
+    Scene {
+        name: "channel-walls",
+        about: "2D Poiseuille flow from rest between walls (32 fluid rows), body force, kT = 0, reduced units",
+        units: Units::Reduced,
+        config: walled(
+            BodyForce::Constant(crate::Vec3::new(CHANNEL_G, 0.0, 0.0)),
+            0.0,
+        ),
+        lattice: lattice(CHANNEL_BOX, 1.0, 0, 0, Placement::Packed),
+        steps: CHANNEL_STEPS,
+    },
+    Scene {
+        name: "couette-walls",
+        about: "2D Couette flow from rest between walls (32 fluid rows), the top wall moving, kT = 0, reduced units",
+        units: Units::Reduced,
+        config: walled(BodyForce::None, COUETTE_U),
+        lattice: lattice(CHANNEL_BOX, 1.0, 0, 0, Placement::Packed),
+        steps: CHANNEL_STEPS,
+    },
+    Scene {
+        name: "shear-solvent",
+        about: "2D Lees-Edwards shear of the solvent from rest, 24 x 32, kT = 0, reduced units",
+        units: Units::Reduced,
+        config: {
+            let mut c = reduced(2, SHEAR_BOX, BodyForce::None, 2.7);
+            c.kt = 0.0;
+            c.shear = Some(LeesEdwards {
+                gamma_dot: SHEAR_RATE,
+            });
+            c
+        },
+        lattice: lattice(SHEAR_BOX, 1.0, 0, 0, Placement::Packed),
+        steps: CHANNEL_STEPS,
+    },
+    Scene {
+        name: "shear-solution",
+        about: "Lees-Edwards shear of the 50% solution of 25-bead chains (solution-50's Table 2), 12 x 16 x 9, 34 chains",
+        units: Units::Si,
+        config: {
+            let mut c = table2(SOLUTION_BOX, BodyForce::None);
+            c.shear = Some(LeesEdwards {
+                gamma_dot: SOLUTION_RATE,
+            });
+            c
+        },
+        // 1728 sites, 850 beads: 49% (spread: 50 sites per chain).
+        lattice: lattice(SOLUTION_BOX, 2.5e-5, 34, 25, Placement::Spread),
+        // About a minute on one core (79 steps/s measured with `sdpd check`).
+        steps: 5_000,
+    },
 ];
+
+/// The channels of `channel-walls` and `couette-walls`: 16 x 38 sites, 3 wall rows
+/// on each side (3 >= h = 2.7), 32 fluid rows.
+const CHANNEL_BOX: [u32; 3] = [16, 38, 1];
+/// Rows of each wall.
+const WALL_ROWS: Real = 3.0;
+/// The channels' body force: a peak `rho g H^2 / (8 eta) = 0.51` at `H = 32`, Mach 0.05.
+const CHANNEL_G: Real = 0.02;
+/// The top wall's speed of `couette-walls`: Mach 0.05.
+const COUETTE_U: Real = 0.5;
+/// Steps of the reduced walled and sheared presets: 120 time units, about 6 decay
+/// times `H^2 / (pi^2 nu)` of the slowest mode (20.7 at H = 32, nu = 5); 2 to 4 s
+/// on one core.
+const CHANNEL_STEPS: u64 = 8000;
+/// The box of `shear-solvent`: 24 >= 4 supports along x.
+const SHEAR_BOX: [u32; 3] = [24, 32, 1];
+/// The shear rate of `shear-solvent`: `+-gamma_dot Ly / 2 = +-0.32`, Mach 0.03.
+const SHEAR_RATE: Real = 0.02;
+/// The box of `shear-solution`: 12 >= 4 supports along x, 9 >= 3 along z.
+const SOLUTION_BOX: [u32; 3] = [12, 16, 9];
+/// The shear rate of `shear-solution` (1/s): `gamma_dot Ly / 2 = 0.02 m/s`, Mach
+/// 0.07 of `c = 0.3 m/s`; a strain of 2.6 over the 5,000 steps.
+const SOLUTION_RATE: Real = 100.0;
+
+/// The reduced set at kT = 0 in [`CHANNEL_BOX`] between walls of kind 1 at
+/// `y = 3` and `y = 35`, the top one moving at `u_hi`, with velocity extrapolation.
+const fn walled(body: BodyForce, u_hi: Real) -> Config {
+    let mut c = reduced(2, CHANNEL_BOX, body, 2.7);
+    c.kt = 0.0;
+    c.walls = Some(Walls {
+        kind: 1,
+        lo: WALL_ROWS,
+        hi: CHANNEL_BOX[1] as Real - WALL_ROWS,
+        u_lo: 0.0,
+        u_hi,
+        extrapolate: true,
+    });
+    c
+}
 
 /// The preset called `name`.
 ///

@@ -257,8 +257,9 @@ pub fn check_dt(spec: &Spec, src: &Source, limits: &Limits, force: bool) -> Resu
     Ok(())
 }
 
-/// Whether the body force is a constant acceleration (the whole box speeds up, so
-/// the sound limit shrinks as the run goes on).
+/// Whether the body force is a constant acceleration of a box without walls (the
+/// whole box speeds up, so the sound limit shrinks as the run goes on; walls hold
+/// the flow to a steady channel profile instead).
 pub fn accelerates(spec: &Spec) -> bool {
-    matches!(spec.config.body, BodyForce::Constant(_))
+    matches!(spec.config.body, BodyForce::Constant(_)) && spec.config.walls.is_none()
 }
