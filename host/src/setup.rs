@@ -7,6 +7,7 @@ use crate::error::{Failure, Result};
 use crate::scenefile::{DtRule, Source, Spec, file_key};
 use sdpd::HeapStore;
 use sdpd::preset::SetupError;
+use sdpd::scene::SceneError;
 use sdpd::{BodyForce, BuildError, Limits, Params, Sim, Sizes};
 
 /// Bytes of host-side buffers per particle on top of the core's storage (trace
@@ -109,8 +110,36 @@ pub fn sizes_within(spec: &Spec, src: &Source, limit: u64) -> Result<Sizes> {
 pub fn setup_failure(e: &SetupError, spec: &Spec, src: &Source) -> Failure {
     match e {
         SetupError::Param(p) => crate::scenefile::param_failure(p, spec, src),
-        SetupError::Scene(s) => src.bad("chains.count", s),
+        SetupError::Scene(s) => scene_failure(s, spec, src),
         SetupError::Build(b) => build_failure(b, spec, src),
+    }
+}
+
+/// Map a lattice error onto the scene file: a wall surface off the lattice names
+/// its key, a chain on wall sites the chains.
+fn scene_failure(e: &SceneError, spec: &Spec, src: &Source) -> Failure {
+    match (*e, spec.config.walls) {
+        (SceneError::WallOffLattice { y }, Some(w)) => {
+            let key = if y == w.lo as f64 { "walls.lo" } else { "walls.hi" };
+            src.bad(
+                key,
+                format!(
+                    "{key} = {} is not on a lattice plane: allowed a whole number of box.dx = {}",
+                    crate::number::num(y),
+                    crate::number::real(spec.lattice.dx)
+                ),
+            )
+        }
+        (SceneError::ChainInWall { chain }, Some(w)) => src.bad(
+            "chains.count",
+            format!(
+                "chains.count = {}: chain {chain} has beads on wall sites: allowed chains within the fluid, walls.lo = {} <= y < walls.hi = {} (fewer or shorter chains, or chains.placement = \"packed\")",
+                spec.lattice.chains,
+                crate::number::real(w.lo),
+                crate::number::real(w.hi)
+            ),
+        ),
+        _ => src.bad("chains.count", e),
     }
 }
 
@@ -135,6 +164,13 @@ pub fn build_failure(e: &BuildError, spec: &Spec, src: &Source) -> Failure {
             "time.dt",
             format!("the initial forces failed: {s}; check the parameters and the time step"),
         ),
+        BuildError::Wall { id, rule } => src.bad(
+            "walls.kind",
+            format!(
+                "walls.kind = {}: particle {id}: {rule}",
+                spec.config.walls.map_or(0, |w| w.kind)
+            ),
+        ),
         other => Failure::input(format!("{}: cannot build the scene: {other}", src.origin)),
     }
 }
@@ -147,7 +183,8 @@ pub fn build<'a>(spec: &Spec, src: &Source, store: &'a mut HeapStore) -> Result<
 }
 
 /// Resolve `dt_fraction` into `config.dt` with a probe build of the initial state,
-/// and return the storage sizes.
+/// and return the storage sizes (for callers that need the final step without
+/// running; a run resolves on its own build with [`build_resolved`]).
 pub fn resolve(spec: &mut Spec, src: &Source) -> Result<Sizes> {
     resolve_within(spec, src, memory_limit())
 }
@@ -155,28 +192,47 @@ pub fn resolve(spec: &mut Spec, src: &Source) -> Result<Sizes> {
 /// [`resolve`] with a memory limit of `limit` bytes instead of [`memory_limit`].
 pub fn resolve_within(spec: &mut Spec, src: &Source, limit: u64) -> Result<Sizes> {
     let sizes = sizes_within(spec, src, limit)?;
-    if let DtRule::Fraction(f) = spec.dt_rule {
-        let binding = {
-            let mut probe = HeapStore::new(sizes);
-            let sim = build(spec, src, &mut probe)?;
-            sim.start_limits().binding()
-        };
-        let dt = f * binding.1;
-        if !(dt > 0.0 && dt.is_finite()) {
-            return Err(src.bad(
-                "time.dt_fraction",
-                format!(
-                    "time.dt_fraction = {f} of the binding {} limit {} gives dt = {}: allowed a finite dt > 0 (give time.dt instead)",
-                    binding.0,
-                    binding.1,
-                    crate::number::real(dt)
-                ),
-            ));
-        }
-        spec.config.dt = dt;
-        Params::new(&spec.config).map_err(|e| crate::scenefile::param_failure(&e, spec, src))?;
+    if matches!(spec.dt_rule, DtRule::Fraction(_)) {
+        let mut probe = HeapStore::new(sizes);
+        build_resolved(spec, src, &mut probe)?;
     }
     Ok(sizes)
+}
+
+/// Build the scene into `store` and, for a `dt_fraction`, resolve `config.dt`
+/// from the time-step limits of the built state: one build either way. The state
+/// is built with the provisional step, then given the final one with
+/// `Sim::set_params`, which recomputes the forces of step 0; the initial state
+/// (lattice, velocities) does not depend on the step, so the result is bit for
+/// bit the state built with the final step.
+pub fn build_resolved<'a>(
+    spec: &mut Spec,
+    src: &Source,
+    store: &'a mut HeapStore,
+) -> Result<Sim<'a>> {
+    let mut sim = build(spec, src, store)?;
+    let DtRule::Fraction(f) = spec.dt_rule else {
+        return Ok(sim);
+    };
+    let binding = sim.start_limits().binding();
+    let dt = f * binding.1;
+    if !(dt > 0.0 && dt.is_finite()) {
+        return Err(src.bad(
+            "time.dt_fraction",
+            format!(
+                "time.dt_fraction = {f} of the binding {} limit {} gives dt = {}: allowed a finite dt > 0 (give time.dt instead)",
+                binding.0,
+                binding.1,
+                crate::number::real(dt)
+            ),
+        ));
+    }
+    spec.config.dt = dt;
+    let params =
+        Params::new(&spec.config).map_err(|e| crate::scenefile::param_failure(&e, spec, src))?;
+    sim.set_params(params)
+        .map_err(|e| build_failure(&e, spec, src))?;
+    Ok(sim)
 }
 
 /// Refuse a time step above the binding limit at the start unless `force`.
@@ -201,8 +257,9 @@ pub fn check_dt(spec: &Spec, src: &Source, limits: &Limits, force: bool) -> Resu
     Ok(())
 }
 
-/// Whether the body force is a constant acceleration (the whole box speeds up, so
-/// the sound limit shrinks as the run goes on).
+/// Whether the body force is a constant acceleration of a box without walls (the
+/// whole box speeds up, so the sound limit shrinks as the run goes on; walls hold
+/// the flow to a steady channel profile instead).
 pub fn accelerates(spec: &Spec) -> bool {
-    matches!(spec.config.body, BodyForce::Constant(_))
+    matches!(spec.config.body, BodyForce::Constant(_)) && spec.config.walls.is_none()
 }

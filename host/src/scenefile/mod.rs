@@ -7,6 +7,7 @@ use crate::error::{Failure, Result};
 use crate::keys;
 pub use crate::source::Source;
 
+mod boundary;
 mod keymap;
 mod validate;
 
@@ -22,10 +23,7 @@ use serde::Deserialize;
 pub use validate::MAX_CELLS;
 use validate::validate;
 
-/// Most Rouse modes per chain in a trace (`output.rouse_modes`).
-pub const MAX_ROUSE_MODES: u32 = 1000;
-/// Most wave numbers of `S(k)` in a trace (`output.structure_factor`).
-pub const MAX_WAVE_NUMBERS: u32 = 1000;
+pub use crate::keys::{MAX_ROUSE_MODES, MAX_WAVE_NUMBERS};
 
 /// How the time step is given.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -125,13 +123,18 @@ pub struct Spec {
 }
 
 impl Spec {
-    /// The spec of a built-in preset, with default output cadences.
+    /// The spec of a built-in preset, with default output cadences. The masses of
+    /// kinds not in use are 1, as in a scene file (which lists only those in use).
     pub fn from_preset(s: &Scene) -> Self {
+        let mut config = s.config;
+        for m in config.masses.iter_mut().skip(s.config.kinds as usize) {
+            *m = 1.0;
+        }
         Spec {
             name: s.name.to_string(),
             about: s.about.to_string(),
             units: s.units,
-            config: s.config,
+            config,
             lattice: s.lattice,
             steps: s.steps,
             output: Output::for_steps(s.steps, s.lattice.n[1]),
@@ -177,6 +180,8 @@ struct File {
     #[serde(default)]
     noise: NoiseT,
     body: Body,
+    walls: Option<WallsT>,
+    shear: Option<ShearT>,
     chains: Chains,
     time: Time,
     output: OutputT,
@@ -235,6 +240,28 @@ struct NoiseT {
 struct Body {
     kind: String,
     g: Option<toml::Value>,
+}
+
+/// The optional `[walls]` section.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct WallsT {
+    kind: u8,
+    lo: f64,
+    hi: f64,
+    #[serde(default)]
+    u_lo: f64,
+    #[serde(default)]
+    u_hi: f64,
+    #[serde(default)]
+    extrapolate: bool,
+}
+
+/// The optional `[shear]` section.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ShearT {
+    gamma_dot: f64,
 }
 
 #[derive(Deserialize)]
@@ -355,22 +382,31 @@ pub fn parse(origin: &str, text: &str, sets: &[(String, toml::Value)]) -> Result
         file
     } else {
         let mut table: toml::Table = text.parse().map_err(|e| src.serde_error(&e))?;
+        // The file after each override: a failure is blamed on the override after
+        // the last state that read, so that an error names the one at fault while
+        // a section can be built up over several overrides (`--set walls.kind=2
+        // --set walls.lo=3 ...`).
+        let mut blame = None;
         let mut last = None;
         for (k, v) in sets {
             set_in(&mut table, k, v.clone());
             src.overridden.push(k.clone());
-            // Check after each override, so that an error names the one at fault.
             match File::deserialize(toml::Value::Table(table.clone())) {
-                Ok(f) => last = Some(f),
-                Err(e) => {
-                    let msg = e.message().trim().to_string();
-                    let allowed = keys::allowed(k);
-                    return Err(Failure::input(format!(
-                        "{}: --set {k}={v}: {msg}; {allowed}",
-                        src.origin
-                    )));
+                Ok(f) => {
+                    blame = None;
+                    last = Some(f);
                 }
+                Err(e) if blame.is_none() => blame = Some((k, v, e)),
+                Err(_) => {}
             }
+        }
+        if let Some((k, v, e)) = blame {
+            let msg = e.message().trim().to_string();
+            let allowed = keys::allowed(k);
+            return Err(Failure::input(format!(
+                "{}: --set {k}={v}: {msg}; {allowed}",
+                src.origin
+            )));
         }
         last.unwrap_or(file)
     };
