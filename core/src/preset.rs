@@ -361,6 +361,8 @@ const fn walled(body: BodyForce, u_hi: Real) -> Config {
         u_lo: 0.0,
         u_hi,
         extrapolate: true,
+        // At kT = 0 no thermal particle needs keeping out.
+        repulsion: 0.0,
     });
     c
 }

@@ -573,6 +573,14 @@ pub const KEYS: &[Key] = &[
         "extrapolate the fluid velocity into the wall in the friction (Morris, Fox & Zhu 1997): the no-slip plane on the surface instead of about dx/2 inside",
     ),
     key(
+        "walls.repulsion",
+        "float",
+        "M L T^-2",
+        NON_NEGATIVE,
+        " (optional, default 0 = none)",
+        "strength A of the walls' repulsion: a fluid particle closer than dx/2 to a surface is pushed back by A (1 - 2 d/dx); 20 kT/dx keeps thermal particles from slipping through the wall (docs/model.md 6.5)",
+    ),
+    key(
         "shear.gamma_dot",
         "float",
         "T^-1",

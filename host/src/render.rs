@@ -98,6 +98,7 @@ fn value(spec: &Spec, k: &Key) -> Option<String> {
         "walls.u_lo" => real(c.walls?.u_lo),
         "walls.u_hi" => real(c.walls?.u_hi),
         "walls.extrapolate" => c.walls?.extrapolate.to_string(),
+        "walls.repulsion" => real(c.walls?.repulsion),
         "shear.gamma_dot" => real(c.shear?.gamma_dot),
         "chains.count" => l.chains.to_string(),
         "chains.beads" => l.beads.to_string(),

@@ -32,8 +32,7 @@ const WALLED: &[(&str, &str)] = &[
     ("masses = [1.0, 1.5]", "masses = [1.0, 1.5, 1.0]"),
     ("count = 3 ", "count = 0 "),
 ];
-const WALLS: &str =
-    "\n[walls]\nkind = 2\nlo = 3.0\nhi = 7.0\nu_lo = 0.0\nu_hi = 0.5\nextrapolate = true\n";
+const WALLS: &str = "\n[walls]\nkind = 2\nlo = 3.0\nhi = 7.0\nu_lo = 0.0\nu_hi = 0.5\nextrapolate = true\nrepulsion = 20.0\n";
 
 /// Golden without chains or body force, 12 sites along x, sheared.
 const SHEARED: &[(&str, &str)] = &[
@@ -81,6 +80,7 @@ fn a_walled_scene_file_runs_as_the_core_builds_it() {
         u_lo: 0.0,
         u_hi: 0.5,
         extrapolate: true,
+        repulsion: 20.0,
     });
     assert_eq!(cli, core_hash(&s));
     // Printed back, the section is kept.

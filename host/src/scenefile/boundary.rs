@@ -74,6 +74,7 @@ pub(super) fn walls(
         u_lo: real(src, "walls.u_lo", w.u_lo)?,
         u_hi: real(src, "walls.u_hi", w.u_hi)?,
         extrapolate: w.extrapolate,
+        repulsion: real(src, "walls.repulsion", w.repulsion)?,
     }))
 }
 

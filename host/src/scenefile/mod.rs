@@ -255,6 +255,8 @@ struct WallsT {
     u_hi: f64,
     #[serde(default)]
     extrapolate: bool,
+    #[serde(default)]
+    repulsion: f64,
 }
 
 /// The optional `[shear]` section.
