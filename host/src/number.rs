@@ -39,3 +39,47 @@ pub fn num(x: f64) -> String {
         format!("{x:e}")
     }
 }
+
+/// How [`with_error`] writes a value and its standard error.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ErrorStyle {
+    /// Digits after the point of the value (of its mantissa when scientific).
+    pub digits: usize,
+    /// Digits after the point of the error.
+    pub err_digits: usize,
+    /// Scientific notation (`1.2340e3`) rather than fixed (`1234.0000`).
+    pub scientific: bool,
+    /// What stands between the value and its error, e.g. `" ± "` or `" +- "`.
+    pub sep: &'static str,
+}
+
+/// `value`, its separator and `err` in the style `s`; the value alone when the
+/// error is not finite (it could not be estimated).
+///
+/// ```
+/// use sdpd_cli::number::{ErrorStyle, with_error};
+/// let s = ErrorStyle { digits: 3, err_digits: 1, scientific: true, sep: " +- " };
+/// assert_eq!(with_error(1.0e-3, 1.0e-4, s), "1.000e-3 +- 1.0e-4");
+/// assert_eq!(with_error(1.0e-3, f64::NAN, s), "1.000e-3");
+/// let fixed = ErrorStyle { digits: 4, err_digits: 4, scientific: false, sep: " ± " };
+/// assert_eq!(with_error(0.99876, 0.0012, fixed), "0.9988 ± 0.0012");
+/// ```
+pub fn with_error(value: f64, err: f64, s: ErrorStyle) -> String {
+    let show = |x: f64, d: usize| {
+        if s.scientific {
+            format!("{x:.d$e}")
+        } else {
+            format!("{x:.d$}")
+        }
+    };
+    if err.is_finite() {
+        format!(
+            "{}{}{}",
+            show(value, s.digits),
+            s.sep,
+            show(err, s.err_digits)
+        )
+    } else {
+        show(value, s.digits)
+    }
+}

@@ -4,6 +4,7 @@
 
 use super::estimate::Est;
 use super::measure::{ChainResult, Group, Scaling, TraceResult};
+use crate::number::{ErrorStyle, with_error};
 
 /// The range a fitted Flory exponent `nu` may take: above 1 a chain is longer
 /// than stretched, well below 1/3 (a collapsed globule in 3D) it is no coil.
@@ -19,20 +20,30 @@ pub const RATIO: f64 = 2.0;
 const MEANING: &str =
     "the runs are too short, have too few samples, or the box is too small for the chains";
 
+/// An exponent with its error, fixed point.
+const FIXED: ErrorStyle = ErrorStyle {
+    digits: 3,
+    err_digits: 2,
+    scientific: false,
+    sep: " +- ",
+};
+
+/// A value of any magnitude with its error, scientific.
+const SCIENTIFIC: ErrorStyle = ErrorStyle {
+    digits: 3,
+    err_digits: 1,
+    scientific: true,
+    sep: " +- ",
+};
+
+/// `x` with its error, fixed point.
 fn show(x: &Est) -> String {
-    if x.err.is_finite() {
-        format!("{:.3} +- {:.2}", x.value, x.err)
-    } else {
-        format!("{:.3}", x.value)
-    }
+    with_error(x.value, x.err, FIXED)
 }
 
+/// `x` with its error, scientific.
 fn show_e(x: &Est) -> String {
-    if x.err.is_finite() {
-        format!("{:.3e} +- {:.1e}", x.value, x.err)
-    } else {
-        format!("{:.3e}", x.value)
-    }
+    with_error(x.value, x.err, SCIENTIFIC)
 }
 
 /// A warning when the exponent `nu` called `name` is outside [`NU_RANGE`].

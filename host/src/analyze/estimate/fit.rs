@@ -1,0 +1,148 @@
+//! Straight-line and power-law fits, and the Flory exponent from them.
+
+use super::Est;
+use serde::Serialize;
+
+/// A straight line `y = a + b x` with standard errors.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Line {
+    /// Intercept.
+    pub a: Est,
+    /// Slope.
+    pub b: Est,
+    /// Points in the fit.
+    pub n: usize,
+}
+
+/// Ordinary least squares `y = a + b x`; standard errors from the residual
+/// variance `RSS / (n - 2)` (NaN with two points). `None` with fewer than two
+/// finite points or all `x` equal.
+pub fn linear_fit(x: &[f64], y: &[f64]) -> Option<Line> {
+    let pts: Vec<(f64, f64)> = x
+        .iter()
+        .zip(y)
+        .filter(|(a, b)| a.is_finite() && b.is_finite())
+        .map(|(&a, &b)| (a, b))
+        .collect();
+    let n = pts.len();
+    if n < 2 {
+        return None;
+    }
+    let mx = pts.iter().map(|p| p.0).sum::<f64>() / n as f64;
+    let my = pts.iter().map(|p| p.1).sum::<f64>() / n as f64;
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    if sxx <= 0.0 {
+        return None;
+    }
+    let b = sxy / sxx;
+    let a = my - b * mx;
+    let (sa, sb) = if n > 2 {
+        let rss: f64 = pts
+            .iter()
+            .map(|p| {
+                let r = p.1 - a - b * p.0;
+                r * r
+            })
+            .sum();
+        let s2 = rss / (n - 2) as f64;
+        let sumx2: f64 = pts.iter().map(|p| p.0 * p.0).sum();
+        ((s2 * sumx2 / (n as f64 * sxx)).sqrt(), (s2 / sxx).sqrt())
+    } else {
+        (f64::NAN, f64::NAN)
+    };
+    Some(Line {
+        a: Est::new(a, sa),
+        b: Est::new(b, sb),
+        n,
+    })
+}
+
+/// Power law `y = c x^e`: a straight-line fit of `ln y` against `ln x` (points with
+/// `x, y > 0`); returns the exponent `e` (the slope) and the line.
+pub fn power_law(x: &[f64], y: &[f64]) -> Option<Line> {
+    let (lx, ly): (Vec<f64>, Vec<f64>) = x
+        .iter()
+        .zip(y)
+        .filter(|(a, b)| **a > 0.0 && **b > 0.0)
+        .map(|(a, b)| (a.ln(), b.ln()))
+        .unzip();
+    linear_fit(&lx, &ly)
+}
+
+/// Flory exponent from the size of chains against their length: `R^2 ~ N^(2 nu)`,
+/// so `nu = slope / 2` of `ln R^2` against `ln N`.
+pub fn nu_from_size(n: &[f64], r2: &[f64]) -> Option<Est> {
+    power_law(n, r2).map(|l| Est::new(l.b.value / 2.0, l.b.err / 2.0))
+}
+
+/// Flory exponent from the structure factor: `S(k) ~ k^(-1/nu)` on
+/// `1/Rg < k < 1/b`, so `nu = -1/slope` (error `err_slope / slope^2`). `None`
+/// with fewer than two wave numbers in the window.
+pub fn nu_from_sk(k: &[f64], s: &[f64], rg: f64, b: f64) -> Option<(Est, Line)> {
+    let (kx, sy): (Vec<f64>, Vec<f64>) = k
+        .iter()
+        .zip(s)
+        .filter(|(q, _)| **q > 1.0 / rg && **q < 1.0 / b)
+        .map(|(q, v)| (*q, *v))
+        .unzip();
+    let l = power_law(&kx, &sy)?;
+    let sl = l.b.value;
+    if sl >= 0.0 {
+        return None;
+    }
+    Some((Est::new(-1.0 / sl, l.b.err / (sl * sl)), l))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::rng::Rng;
+    use super::*;
+
+    #[test]
+    fn linear_fit_recovers_a_noisy_line_within_its_errors() {
+        let mut r = Rng::new(2);
+        let x: Vec<f64> = (0..200).map(|i| i as f64 * 0.1).collect();
+        let y: Vec<f64> = x.iter().map(|x| 1.5 - 0.7 * x + 0.3 * r.normal()).collect();
+        let l = linear_fit(&x, &y).unwrap();
+        assert!((l.a.value - 1.5).abs() < 4.0 * l.a.err, "{l:?}");
+        assert!((l.b.value + 0.7).abs() < 4.0 * l.b.err, "{l:?}");
+        // Exact data: exact fit.
+        let y: Vec<f64> = x.iter().map(|x| 2.0 + 3.0 * x).collect();
+        let l = linear_fit(&x, &y).unwrap();
+        assert!((l.a.value - 2.0).abs() < 1e-12 && (l.b.value - 3.0).abs() < 1e-12);
+        assert!(linear_fit(&[1.0, 1.0], &[2.0, 3.0]).is_none());
+    }
+
+    #[test]
+    fn power_law_and_nu_from_exact_scaling() {
+        let n = [5.0, 10.0, 20.0, 40.0];
+        let r2: Vec<f64> = n.iter().map(|n: &f64| 0.4 * n.powf(2.0 * 0.588)).collect();
+        let nu = nu_from_size(&n, &r2).unwrap();
+        assert!((nu.value - 0.588).abs() < 1e-12);
+        // S(k) = c k^(-1/nu) inside the window, flat outside it.
+        let k: Vec<f64> = (0..40).map(|i| 0.05 * 1.12f64.powi_free(i)).collect();
+        let s: Vec<f64> = k
+            .iter()
+            .map(|&q| {
+                if q > 0.2 && q < 1.0 {
+                    3.0 * q.powf(-1.0 / 0.6)
+                } else {
+                    7.0
+                }
+            })
+            .collect();
+        let (nu, line) = nu_from_sk(&k, &s, 5.0, 1.0).unwrap();
+        assert!((nu.value - 0.6).abs() < 1e-9, "{nu:?}");
+        assert!(line.n >= 10);
+    }
+
+    trait PowiFree {
+        fn powi_free(self, n: i32) -> f64;
+    }
+    impl PowiFree for f64 {
+        fn powi_free(self, n: i32) -> f64 {
+            (0..n).fold(1.0, |a, _| a * self)
+        }
+    }
+}

@@ -1,0 +1,185 @@
+//! The human summary of a report.
+
+use super::super::Report;
+use super::super::estimate::Rheo;
+use super::super::measure::FlowResult;
+use super::{e, oe, ratio};
+use std::fmt::Write as _;
+
+/// The human summary.
+pub fn summary(r: &Report) -> String {
+    let mut s = String::new();
+    for t in &r.traces {
+        let _ = writeln!(
+            s,
+            "trace {}: scene {} seed {} ({}), steps {} to {}, {} observations used (first {:.0}% skipped)",
+            t.path,
+            t.scene,
+            t.seed,
+            t.status,
+            t.steps.0,
+            t.steps.1,
+            t.observations,
+            100.0 * r.skip
+        );
+        if let Some(c) = &t.chain {
+            let _ = writeln!(
+                s,
+                "  chains {} x {} beads: <Rg^2> = {}, <Re^2> = {}",
+                c.chains,
+                c.beads,
+                e(&c.rg2),
+                e(&c.re2)
+            );
+            if let Some(b) = &c.bonds {
+                let _ = writeln!(
+                    s,
+                    "  bonds ({} frames, {} lengths): mean {}, rms {}, largest {:.4} in the frames, {:.4} in the run ({:.3} R0), {:.3}% above 0.9 R0; swelling <Rg^2> / ideal = {}",
+                    b.frames,
+                    b.samples,
+                    e(&b.mean),
+                    e(&b.rms),
+                    b.max_frames,
+                    b.max_run,
+                    b.max_run / b.r0,
+                    100.0 * b.beyond_0_9_r0,
+                    oe(&c.swelling)
+                );
+            }
+            let _ = writeln!(s, "  tau_G (C_G on [0.1, 1]) = {}", oe(&c.tau_g));
+            if let Some(f) = &c.d_fit {
+                let _ = writeln!(
+                    s,
+                    "  D_L = {} (g/(2 dim t) vs 1/t, {} lags), D_inf = {}",
+                    e(&f.a),
+                    f.n,
+                    oe(&c.d_inf)
+                );
+            }
+            for m in &c.rouse {
+                let _ = writeln!(
+                    s,
+                    "  Rouse p = {}: <X_p^2> = {}, tau_p = {}",
+                    m.p,
+                    e(&m.x2),
+                    oe(&m.tau)
+                );
+            }
+            if !c.k.is_empty() {
+                let _ = writeln!(
+                    s,
+                    "  S(k) at {} wave numbers: nu (1/Rg < k < 1/b) = {}",
+                    c.k.len(),
+                    oe(&c.nu_sk)
+                );
+            }
+        }
+        if let Some(k) = &t.kind_temperature {
+            let list: Vec<String> = k.iter().map(e).collect();
+            match &t.temperature_ratio {
+                Some(r) => {
+                    let ratios: Vec<String> = r.iter().map(ratio).collect();
+                    let _ = writeln!(
+                        s,
+                        "  kinetic temperature by kind: T/kT = {} (T = {})",
+                        ratios.join(", "),
+                        list.join(", ")
+                    );
+                }
+                None => {
+                    let _ = writeln!(s, "  kinetic temperature by kind: {}", list.join(", "));
+                }
+            }
+        }
+        if let Some(f) = &t.flow {
+            flow_summary(&mut s, f);
+        }
+    }
+    if !r.groups.is_empty() {
+        let _ = writeln!(s, "by chain length:");
+        let _ = writeln!(
+            s,
+            "  {:>5} {:>3} {:>24} {:>24} {:>24} {:>24}",
+            "N", "n", "<Rg^2>", "<Re^2>", "tau_G", "D"
+        );
+        for g in &r.groups {
+            let _ = writeln!(
+                s,
+                "  {:>5} {:>3} {:>24} {:>24} {:>24} {:>24}",
+                g.beads,
+                g.traces,
+                e(&g.rg2),
+                e(&g.re2),
+                oe(&g.tau_g),
+                oe(&g.d_inf.or(g.d))
+            );
+        }
+        let sc = &r.scaling;
+        let _ = writeln!(
+            s,
+            "scaling: nu(Rg) = {}, nu(Re) = {}, D ~ N^({}), tau_G ~ N^({}), tau_p ~ (N/p)^({}), tau_p ~ [(p <X_p^2>)^(1/2)]^({})",
+            oe(&sc.nu_rg),
+            oe(&sc.nu_re),
+            oe(&sc.d_exponent),
+            oe(&sc.tau_g_exponent),
+            oe(&sc.tau_p_exponent),
+            oe(&sc.tau_p_size_exponent)
+        );
+    }
+    for w in &r.warnings {
+        let _ = writeln!(s, "warning: {w}");
+    }
+    s
+}
+
+fn flow_summary(s: &mut String, f: &FlowResult) {
+    let _ = writeln!(
+        s,
+        "  flow: rho = {:.4e}, g = {:.4e}, L = {:.4e}, {} slabs; Newtonian v_max (scene eta) = {:.4e}",
+        f.rho,
+        f.g,
+        f.l,
+        f.y.len(),
+        f.newtonian_vmax
+    );
+    if let Some(fit) = &f.fit {
+        let _ = writeln!(
+            s,
+            "  power-law fit: p = {}, Vc = {}, kappa = {} (rms residual {:.3e})",
+            e(&fit.p),
+            e(&fit.vc),
+            e(&fit.kappa),
+            fit.rms
+        );
+    }
+    if let Some(b) = &f.balance {
+        let _ = writeln!(
+            s,
+            "  momentum balance: rms(tau_xy - rho g (L/4 - y)) = {:.3e} = {:.3} of rho g L/4; lower-half slope {} (imposed {:.4e})",
+            b.rms_deviation,
+            b.relative,
+            e(&b.slope_lower),
+            b.slope_imposed
+        );
+    }
+    if !f.rheology.is_empty() {
+        let n = f.rheology.len() as f64;
+        let mean = |g: fn(&Rheo) -> f64| f.rheology.iter().map(g).sum::<f64>() / n;
+        let _ = writeln!(
+            s,
+            "  rheology over {} slabs: mean viscosity {:.4e}, Psi1 {:.4e}, Psi2 {:.4e}",
+            f.rheology.len(),
+            mean(|r| r.viscosity),
+            mean(|r| r.psi1),
+            mean(|r| r.psi2)
+        );
+    }
+    if !f.bead_peaks.is_empty() {
+        let p: Vec<String> = f
+            .bead_peaks
+            .iter()
+            .map(|(y, v)| format!("y/L = {:.3}: {:.3}", y / f.l, v))
+            .collect();
+        let _ = writeln!(s, "  bead-density peaks (density / mean): {}", p.join(", "));
+    }
+}
