@@ -170,7 +170,7 @@ fn reverse_poiseuille_momentum_balance_and_newtonian_fit() {
     );
     let fl = &r["traces"][0]["flow"];
     assert!(r["traces"][0]["chain"].is_null());
-    let (rho, g, l) = (f(&fl["rho"]), f(&fl["g"]), f(&fl["l"]));
+    let (rho, g, l) = (f(&fl["number_mass_density"]), f(&fl["g"]), f(&fl["l"]));
     assert!((rho - 1.0).abs() < 1e-9 && g == 0.05 && l == 48.0);
     let b = &fl["balance"];
     assert!(f(&b["relative"]) < 0.05, "{b}");

@@ -211,7 +211,7 @@ fn trace_holds_the_checkpointed_state_and_its_observables() {
         .sum();
     assert_eq!(total, sim.len() as u64);
     assert_eq!(
-        prof["density"].as_array().unwrap().len(),
+        prof["number_density"].as_array().unwrap().len(),
         spec.config.kinds as usize
     );
     let mut slabs = vec![sdpd::observe::Slab::default(); y.len()];

@@ -64,7 +64,7 @@ for k in ("rg2", "re2", "c_g", "msd", "d_fit", "rouse", "k", "s_k"):
     assert c.get(k) is not None, k
 assert len(c["rouse"]) == 3 and len(c["k"]) == 5
 f = json.load(open(sys.argv[2]))["traces"][0]["flow"]
-for k in ("vx", "fit", "tau_xy", "n1", "n2", "sigma_diag", "balance", "rheology", "density"):
+for k in ("vx", "fit", "tau_xy", "n1", "n2", "sigma_diag", "balance", "rheology", "number_density", "number_mass_density"):
     assert f.get(k) is not None, k
 print("   fields present")
 PY

@@ -30,9 +30,10 @@ pub struct Observables {
     /// Total momentum.
     #[serde(default)]
     pub momentum: [f64; 3],
-    /// Number density statistics.
-    #[serde(default)]
-    pub density: Density,
+    /// Statistics of the summation density `d_i` (traces before the rename call
+    /// it `density`).
+    #[serde(default, alias = "density")]
+    pub summation_density: Density,
     /// Largest `r / R0` of any bond (0 without bonds).
     #[serde(default)]
     pub max_bond_stretch: f64,
@@ -57,7 +58,9 @@ pub struct Observables {
     pub sk: Option<Vec<Vec<f64>>>,
 }
 
-/// Density statistics.
+/// Statistics over the particles of the SPH summation density
+/// `d_i = sum_j W(r_ij)` (self term included): a number density, per unit volume
+/// (area in 2D); the mass density of particle `i` is `m_i d_i`.
 #[derive(Serialize, Deserialize, Clone, Debug, Default)]
 pub struct Density {
     /// Minimum.
@@ -85,7 +88,7 @@ impl Observables {
             mean_temperature: num(k.mean_temperature(dim)),
             kinetic_energy: num(k.energy),
             momentum: [num(k.momentum.x), num(k.momentum.y), num(k.momentum.z)],
-            density: Density {
+            summation_density: Density {
                 min: num(d.min),
                 mean: num(d.mean),
                 max: num(d.max),
@@ -120,8 +123,10 @@ pub struct Profiles {
     /// Particles per slab.
     #[serde(default)]
     pub count: Vec<u32>,
-    /// Number density `density[kind][slab]`.
-    pub density: Vec<Vec<f64>>,
+    /// Number density `number_density[kind][slab]`: the particles of the kind in
+    /// the slab over its volume (traces before the rename call it `density`).
+    #[serde(alias = "density")]
+    pub number_density: Vec<Vec<f64>>,
     /// The stress columns (`output.stress`).
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub stress: Option<StressColumns>,
@@ -140,4 +145,30 @@ pub struct StressColumns {
     /// it was added).
     #[serde(default)]
     pub sigma_diag: Vec<[f64; 3]>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn traces_before_the_density_rename_still_read() {
+        let obs: Observables = serde_json::from_str(
+            r#"{"step": 10, "time": 0.1, "density": {"min": 0.9, "mean": 1.02, "max": 1.1}, "rg2": [], "re2": []}"#,
+        )
+        .expect("old observables read");
+        assert_eq!(obs.summation_density.mean, 1.02);
+        let prof: Profiles = serde_json::from_str(
+            r#"{"step": 10, "y": [0.5], "vx": [0.0], "density": [[1.0]], "tau_xy": [0.0], "n1": [0.0], "n2": [0.0]}"#,
+        )
+        .expect("old profiles read");
+        assert_eq!(prof.number_density, vec![vec![1.0]]);
+        assert!(prof.stress.is_some());
+        // New traces write the new names only.
+        let text = serde_json::to_string(&prof).expect("serialises");
+        assert!(
+            text.contains("\"number_density\"") && !text.contains("\"density\""),
+            "{text}"
+        );
+    }
 }

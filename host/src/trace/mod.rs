@@ -345,7 +345,7 @@ impl Trace {
             y: self.slabs.iter().map(|s| num(s.y)).collect(),
             vx: self.slabs.iter().map(|s| num(s.vx)).collect(),
             count: self.slabs.iter().map(|s| s.count).collect(),
-            density: (0..kinds)
+            number_density: (0..kinds)
                 .map(|k| self.slabs.iter().map(|s| num(s.density[k])).collect())
                 .collect(),
             stress,

@@ -18,16 +18,25 @@ pub struct FlowResult {
     pub l: f64,
     /// Body acceleration `g`.
     pub g: f64,
-    /// Mean mass density `rho`.
-    pub rho: f64,
+    /// The count density of mass `N m / V`: the mean over the slabs of each
+    /// kind's number density times its mass, summed over kinds (`rho0` by
+    /// construction of a lattice scene). It is the `rho` of `rho g`, the body
+    /// force per volume, so it enters `kappa`, the Newtonian `v_max` and the
+    /// imposed `tau_xy`.
+    pub number_mass_density: f64,
+    /// The particles per volume `N / V` (the mean over the slabs of the number
+    /// densities, summed over kinds).
+    pub number_density_total: f64,
     /// Time-averaged `v_x` per slab (block errors).
     pub vx: Vec<Est>,
-    /// Newtonian `v_max = rho g L^2 / (32 eta)` with the scene's `eta`.
+    /// Newtonian `v_max = rho g L^2 / (32 eta)` with the scene's `eta` and `rho`
+    /// the [`FlowResult::number_mass_density`].
     pub newtonian_vmax: f64,
     /// Power-law fit (docs/model.md section 8).
     pub fit: Option<RpfFit>,
-    /// Time-averaged number density per kind per slab.
-    pub density: Vec<Vec<Est>>,
+    /// Time-averaged number density (count over slab volume) per kind per slab,
+    /// `number_density[kind][slab]`.
+    pub number_density: Vec<Vec<Est>>,
     /// Bead-density peaks `(y, density / mean)`: local maxima above the mean by 5%
     /// and by two block errors.
     pub bead_peaks: Vec<(f64, f64)>,
@@ -90,12 +99,19 @@ pub(super) fn flow(t: &TraceData, prof: &[&Prof], g: f64) -> FlowResult {
     let w = l / ns as f64;
     let vx = columns(&prof.iter().map(|p| Some(&p.vx)).collect::<Vec<_>>()).unwrap_or_default();
     let kinds = cfg.kinds as usize;
-    let density: Vec<Vec<Est>> = (0..kinds)
+    let number_density: Vec<Vec<Est>> = (0..kinds)
         .map(|k| {
-            columns(&prof.iter().map(|p| p.density.get(k)).collect::<Vec<_>>()).unwrap_or_default()
+            columns(
+                &prof
+                    .iter()
+                    .map(|p| p.number_density.get(k))
+                    .collect::<Vec<_>>(),
+            )
+            .unwrap_or_default()
         })
         .collect();
-    let rho: f64 = density
+    let number_density_total: f64 = number_density.iter().map(|d| est::mean(&values(d))).sum();
+    let rho: f64 = number_density
         .iter()
         .enumerate()
         .map(|(k, d)| cfg.masses[k] as f64 * est::mean(&values(d)))
@@ -108,13 +124,13 @@ pub(super) fn flow(t: &TraceData, prof: &[&Prof], g: f64) -> FlowResult {
         f64::NAN
     };
     let bead = t.spec.lattice.bead_kind as usize;
-    let bead_peaks = if t.spec.lattice.chains > 0 && bead < density.len() {
-        let d = values(&density[bead]);
+    let bead_peaks = if t.spec.lattice.chains > 0 && bead < number_density.len() {
+        let d = values(&number_density[bead]);
         let m = est::mean(&d);
         est::peaks(&d, 0.05)
             .into_iter()
             .filter(|&(i, v)| {
-                let err = density[bead][i].err;
+                let err = number_density[bead][i].err;
                 err.is_nan() || err <= 0.0 || v - m > 2.0 * err
             })
             .map(|(i, v)| (y[i], v / m))
@@ -202,11 +218,12 @@ pub(super) fn flow(t: &TraceData, prof: &[&Prof], g: f64) -> FlowResult {
         w,
         l,
         g,
-        rho,
+        number_mass_density: rho,
+        number_density_total,
         vx,
         newtonian_vmax,
         fit,
-        density,
+        number_density,
         bead_peaks,
         tau_xy,
         n1,

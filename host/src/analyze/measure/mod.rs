@@ -48,6 +48,10 @@ pub struct TraceResult {
     /// `kind_temperature` over the scene's set `kT` (the same in every unit
     /// system), when both are there and `kT > 0`.
     pub temperature_ratio: Option<Vec<Est>>,
+    /// The mean over the particles of the SPH summation density
+    /// `d_i = sum_j W(r_ij)` (a number density; block average over the
+    /// observations used), when the trace has it.
+    pub summation_density: Option<Est>,
 }
 
 /// Column `c` of each row, for `c < n` (rows too short for a column are
@@ -102,6 +106,9 @@ pub fn measure(t: &TraceData, s: &Settings) -> TraceResult {
     } else {
         None
     };
+    let sums: Vec<f64> = obs.iter().map(|o| o.summation_density.mean).collect();
+    let summation_density = (!sums.is_empty() && sums.iter().all(|&d| d > 0.0))
+        .then(|| est::block_average(&sums, BLOCKS));
     let kt = cfg.kt as f64;
     let temperature_ratio = kind_temperature.as_ref().filter(|_| kt > 0.0).map(|k| {
         k.iter()
@@ -119,5 +126,6 @@ pub fn measure(t: &TraceData, s: &Settings) -> TraceResult {
         flow,
         kind_temperature,
         temperature_ratio,
+        summation_density,
     }
 }

@@ -90,11 +90,11 @@ pub fn write_csv(r: &Report, dir: &Path) -> Result<()> {
             let mut s = String::from(
                 "y,vx,vx_err,vx_fit,tau_xy,tau_xy_err,tau_xy_imposed,n1,n1_err,n2,n2_err",
             );
-            for k in 0..f.density.len() {
-                let _ = write!(s, ",density_{k},density_{k}_err");
+            for k in 0..f.number_density.len() {
+                let _ = write!(s, ",number_density_{k},number_density_{k}_err");
             }
             s.push('\n');
-            let rho_g = f.rho * f.g;
+            let rho_g = f.number_mass_density * f.g;
             for (i, y) in f.y.iter().enumerate() {
                 let fitv = f.fit.map_or(f64::NAN, |fit| {
                     let q = f.l / 4.0;
@@ -123,7 +123,7 @@ pub fn write_csv(r: &Report, dir: &Path) -> Result<()> {
                 for d in &f.sigma_diag {
                     let _ = write!(s, ",{}", get(d));
                 }
-                for d in &f.density {
+                for d in &f.number_density {
                     let _ = write!(s, ",{}", get(d));
                 }
                 s.push('\n');

@@ -279,7 +279,7 @@ fn flow_plots(dir: &Path, st: &str, f: &FlowResult) -> Result<()> {
         &plot("Velocity profile", "y / L", "v_x", false, false, s).svg(),
     )?;
     let s: Vec<Series> = f
-        .density
+        .number_density
         .iter()
         .enumerate()
         .map(|(k, d)| {
@@ -307,7 +307,7 @@ fn flow_plots(dir: &Path, st: &str, f: &FlowResult) -> Result<()> {
         .svg(),
     )?;
     if !f.tau_xy.is_empty() {
-        let scale = f.rho * f.g * f.l / 4.0;
+        let scale = f.number_mass_density * f.g * f.l / 4.0;
         let norm = |v: &Vec<Est>| -> Vec<(f64, f64, f64)> {
             f.y.iter()
                 .zip(v)
@@ -317,7 +317,10 @@ fn flow_plots(dir: &Path, st: &str, f: &FlowResult) -> Result<()> {
         let imposed = (0..=200)
             .map(|i| {
                 let y = f.l * i as f64 / 200.0;
-                (y / f.l, rpf_tau_xy(f.rho * f.g, f.l, y) / scale)
+                (
+                    y / f.l,
+                    rpf_tau_xy(f.number_mass_density * f.g, f.l, y) / scale,
+                )
             })
             .collect();
         write(

@@ -1,6 +1,7 @@
 //! The human summary of a report.
 
 use super::super::Report;
+use super::super::estimate::Est;
 use super::super::estimate::Rheo;
 use super::super::measure::FlowResult;
 use super::{e, oe, ratio};
@@ -94,6 +95,9 @@ pub fn summary(r: &Report) -> String {
         if let Some(f) = &t.flow {
             flow_summary(&mut s, f);
         }
+        if let Some(d) = &t.summation_density {
+            density_summary(&mut s, d, t.flow.as_ref());
+        }
     }
     if !r.groups.is_empty() {
         let _ = writeln!(s, "by chain length:");
@@ -132,11 +136,27 @@ pub fn summary(r: &Report) -> String {
     s
 }
 
+/// The summation density, and in a flow its ratio to the count density.
+fn density_summary(s: &mut String, d: &Est, f: Option<&FlowResult>) {
+    let ratio = f
+        .filter(|f| f.number_density_total > 0.0)
+        .map_or(String::new(), |f| {
+            format!(" = {:.4} N/V", d.value / f.number_density_total)
+        });
+    let _ = writeln!(
+        s,
+        "  summation density <d_i> = {}{ratio} (the SPH sum d_i = sum_j W(r_ij); m d_i enters the pressure)",
+        e(d)
+    );
+}
+
+/// The flow measurements.
 fn flow_summary(s: &mut String, f: &FlowResult) {
     let _ = writeln!(
         s,
-        "  flow: rho = {:.4e}, g = {:.4e}, L = {:.4e}, {} slabs; Newtonian v_max (scene eta) = {:.4e}",
-        f.rho,
+        "  flow: number density N/V = {:.4e}, rho = N m / V = {:.4e} (the rho of rho g in kappa, v_max and tau_xy), g = {:.4e}, L = {:.4e}, {} slabs; Newtonian v_max (scene eta) = {:.4e}",
+        f.number_density_total,
+        f.number_mass_density,
         f.g,
         f.l,
         f.y.len(),
