@@ -111,7 +111,7 @@ pub fn warnings(traces: &[TraceResult], groups: &[Group], scaling: &Scaling) -> 
         ("<Rg^2>", |c| Some(c.rg2)),
         ("<Re^2>", |c| Some(c.re2)),
         ("tau_G", |c| c.tau_g),
-        ("D_L", |c| c.d_fit.map(|f| f.a)),
+        ("D_L", |c| c.d_l),
         ("D_inf", |c| c.d_inf),
     ];
     for g in groups {
@@ -130,23 +130,33 @@ pub fn warnings(traces: &[TraceResult], groups: &[Group], scaling: &Scaling) -> 
 
 #[cfg(test)]
 mod tests {
+    use super::super::estimate::Method;
     use super::*;
 
     #[test]
     fn an_exponent_above_one_warns() {
-        let w = exponent("nu(Rg)", Some(Est::new(1.12, 0.10))).expect("warns");
+        let w = exponent("nu(Rg)", Some(Est::new(1.12, 0.10, Method::Runs(2)))).expect("warns");
         assert!(w.starts_with("nu(Rg) = 1.120 +- 0.10 is outside"), "{w}");
         assert!(w.contains("too short"), "{w}");
-        assert!(exponent("nu(Re)", Some(Est::new(0.2, f64::NAN))).is_some());
-        assert!(exponent("nu(Rg)", Some(Est::new(0.59, 0.02))).is_none());
-        assert!(exponent("nu(Rg)", Some(Est::new(f64::NAN, f64::NAN))).is_none());
+        assert!(exponent("nu(Re)", Some(Est::new(0.2, f64::NAN, Method::Runs(2)))).is_some());
+        assert!(exponent("nu(Rg)", Some(Est::new(0.59, 0.02, Method::Runs(2)))).is_none());
+        assert!(
+            exponent(
+                "nu(Rg)",
+                Some(Est::new(f64::NAN, f64::NAN, Method::Runs(2)))
+            )
+            .is_none()
+        );
         assert!(exponent("nu(Rg)", None).is_none());
     }
 
     #[test]
     fn seeds_apart_beyond_their_errors_warn() {
         // D of N = 16 about 3x apart with small errors.
-        let apart = [(1, Est::new(1.0e-3, 1.0e-4)), (2, Est::new(3.1e-3, 2.0e-4))];
+        let apart = [
+            (1, Est::new(1.0e-3, 1.0e-4, Method::Runs(2))),
+            (2, Est::new(3.1e-3, 2.0e-4, Method::Runs(2))),
+        ];
         let w = seeds("D_inf", 16, &apart).expect("warns");
         assert!(
             w.starts_with("N = 16: D_inf differs between seeds by 9.4 times"),
@@ -158,20 +168,26 @@ mod tests {
         );
         // Within three combined errors: no warning.
         let close = [
-            (1, Est::new(1.0, 0.1)),
-            (2, Est::new(1.3, 0.1)),
-            (3, Est::new(1.1, 0.1)),
+            (1, Est::new(1.0, 0.1, Method::Runs(2))),
+            (2, Est::new(1.3, 0.1, Method::Runs(2))),
+            (3, Est::new(1.1, 0.1, Method::Runs(2))),
         ];
         assert!(seeds("<Rg^2>", 8, &close).is_none());
         // Without errors: a factor above 2 warns, below does not.
         let nan = f64::NAN;
-        let far = [(1, Est::new(1.0, nan)), (2, Est::new(2.5, nan))];
+        let far = [
+            (1, Est::new(1.0, nan, Method::Runs(2))),
+            (2, Est::new(2.5, nan, Method::Runs(2))),
+        ];
         assert!(
             seeds("tau_G", 8, &far)
                 .expect("warns")
                 .contains("a factor 2.50")
         );
-        let near = [(1, Est::new(1.0, nan)), (2, Est::new(1.5, nan))];
+        let near = [
+            (1, Est::new(1.0, nan, Method::Runs(2))),
+            (2, Est::new(1.5, nan, Method::Runs(2))),
+        ];
         assert!(seeds("tau_G", 8, &near).is_none());
         // One seed: nothing to compare.
         assert!(seeds("D_L", 8, &apart[..1]).is_none());

@@ -1,6 +1,6 @@
 //! Straight-line and power-law fits, and the Flory exponent from them.
 
-use super::Est;
+use super::{Est, Method};
 use serde::Serialize;
 
 /// A straight line `y = a + b x` with standard errors.
@@ -52,8 +52,8 @@ pub fn linear_fit(x: &[f64], y: &[f64]) -> Option<Line> {
         (f64::NAN, f64::NAN)
     };
     Some(Line {
-        a: Est::new(a, sa),
-        b: Est::new(b, sb),
+        a: Est::new(a, sa, Method::Fit(n)),
+        b: Est::new(b, sb, Method::Fit(n)),
         n,
     })
 }
@@ -73,7 +73,7 @@ pub fn power_law(x: &[f64], y: &[f64]) -> Option<Line> {
 /// Flory exponent from the size of chains against their length: `R^2 ~ N^(2 nu)`,
 /// so `nu = slope / 2` of `ln R^2` against `ln N`.
 pub fn nu_from_size(n: &[f64], r2: &[f64]) -> Option<Est> {
-    power_law(n, r2).map(|l| Est::new(l.b.value / 2.0, l.b.err / 2.0))
+    power_law(n, r2).map(|l| l.b.scaled(0.5))
 }
 
 /// Flory exponent from the structure factor: `S(k) ~ k^(-1/nu)` on
@@ -91,7 +91,10 @@ pub fn nu_from_sk(k: &[f64], s: &[f64], rg: f64, b: f64) -> Option<(Est, Line)> 
     if sl >= 0.0 {
         return None;
     }
-    Some((Est::new(-1.0 / sl, l.b.err / (sl * sl)), l))
+    // The wave numbers of one S(k) are correlated: the fit's error is no
+    // statistical error of nu.
+    let err = l.b.err / (sl * sl);
+    Some((Est::new(-1.0 / sl, err, Method::CorrelatedFit(l.n)), l))
 }
 
 #[cfg(test)]

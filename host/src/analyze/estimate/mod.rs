@@ -6,14 +6,19 @@
 //! about traces.
 
 pub mod fit;
+pub mod method;
 pub mod profile;
 #[cfg(test)]
 pub mod rng;
 pub mod series;
 
 pub use fit::{Line, linear_fit, nu_from_size, nu_from_sk, power_law};
+pub use method::Method;
 pub use profile::{Rheo, RpfFit, peaks, rheology, rpf_fit, rpf_shape, shear_rate};
-pub use series::{autocorr, autocorr_vec, diffusion, msd, relaxation_time, unwrap};
+pub use series::{
+    Diffusion, GROUPS, autocorr, autocorr_vec, diffusion, diffusion_of, fit_lags, fit_msd, msd,
+    relaxation_time, scatter, unwrap,
+};
 
 use serde::Serialize;
 
@@ -21,19 +26,31 @@ use serde::Serialize;
 /// their formulas; the analyses reach them through this module too.
 pub use sdpd::analytic::{finite_box, rpf_kappa, rpf_tau_xy};
 
-/// A value with its standard error.
+/// A value with its standard error and how that error was found.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Est {
     /// Value.
     pub value: f64,
     /// Standard error (NaN when it cannot be estimated, e.g. from one sample).
     pub err: f64,
+    /// How `err` was estimated.
+    pub method: Method,
 }
 
 impl Est {
-    /// `value ± err`.
-    pub fn new(value: f64, err: f64) -> Self {
-        Est { value, err }
+    /// `value ± err`, the error found by `method`.
+    pub fn new(value: f64, err: f64, method: Method) -> Self {
+        Est { value, err, method }
+    }
+
+    /// A value without an error.
+    pub fn bare(value: f64) -> Self {
+        Est::new(value, f64::NAN, Method::None)
+    }
+
+    /// The same estimate scaled by `k` (value and error).
+    pub fn scaled(self, k: f64) -> Self {
+        Est::new(self.value * k, self.err * k, self.method)
     }
 }
 
@@ -51,13 +68,13 @@ pub fn block_average(x: &[f64], blocks: usize) -> Est {
     let m = mean(x);
     let nb = blocks.min(x.len());
     if nb < 2 {
-        return Est::new(m, f64::NAN);
+        return Est::bare(m);
     }
     let len = x.len() / nb;
     let bm: Vec<f64> = (0..nb).map(|b| mean(&x[b * len..(b + 1) * len])).collect();
     let mb = mean(&bm);
     let var = bm.iter().map(|v| (v - mb) * (v - mb)).sum::<f64>() / (nb - 1) as f64;
-    Est::new(m, (var / nb as f64).sqrt())
+    Est::new(m, (var / nb as f64).sqrt(), Method::Blocks(nb))
 }
 
 /// Default number of blocks of [`block_average`].

@@ -1,7 +1,7 @@
 //! Slab profiles of a reverse-Poiseuille flow: the power-law velocity profile
 //! fit, shear rates, the rheology per slab, and density peaks.
 
-use super::{Est, mean, rpf_kappa};
+use super::{Est, Method, mean, rpf_kappa};
 use serde::Serialize;
 
 /// The power-law reverse-Poiseuille profile of docs/model.md section 8 on one half:
@@ -131,9 +131,13 @@ pub fn rpf_fit(y: &[f64], v: &[f64], l: f64, rho_g: f64) -> Option<RpfFit> {
     };
     let kvar = kp * kp * cpp + kv * kv * cvv + 2.0 * kp * kv * cpv;
     Some(RpfFit {
-        p: Est::new(p, cpp.sqrt()),
-        vc: Est::new(vc, cvv.sqrt()),
-        kappa: Est::new(k, if kvar >= 0.0 { kvar.sqrt() } else { f64::NAN }),
+        p: Est::new(p, cpp.sqrt(), Method::Fit(n)),
+        vc: Est::new(vc, cvv.sqrt(), Method::Fit(n)),
+        kappa: Est::new(
+            k,
+            if kvar >= 0.0 { kvar.sqrt() } else { f64::NAN },
+            Method::Fit(n),
+        ),
         rms: (rss / n as f64).sqrt(),
     })
 }

@@ -3,7 +3,8 @@
 //! relaxation times.
 
 use super::fit::{Line, linear_fit};
-use super::{Est, mean};
+use super::{Est, Method, mean};
+use serde::Serialize;
 
 /// Undo periodic jumps of a trajectory: each step is taken as the minimum image
 /// of the difference of consecutive samples (valid while the point moves less than
@@ -66,7 +67,13 @@ pub fn diffusion(t: &[f64], g: &[f64], dim: usize) -> Option<Line> {
         .filter(|(t, g)| **t > 0.0 && g.is_finite())
         .map(|(t, g)| (1.0 / t, g / (2.0 * dim as f64 * t)))
         .unzip();
-    linear_fit(&x, &y)
+    // The lags of one MSD are correlated: the fit's errors are no statistical
+    // errors of D ([`diffusion_of`] gives one).
+    linear_fit(&x, &y).map(|l| Line {
+        a: Est::new(l.a.value, l.a.err, Method::CorrelatedFit(l.n)),
+        b: Est::new(l.b.value, l.b.err, Method::CorrelatedFit(l.n)),
+        n: l.n,
+    })
 }
 
 /// Normalised autocorrelation of the fluctuation: `C(j) = <dx(i + j) dx(i)> / <dx^2>`
@@ -142,7 +149,86 @@ pub fn relaxation_time(c: &[f64], dt: f64) -> Option<Est> {
     if b >= 0.0 {
         return None;
     }
-    Some(Est::new(-1.0 / b, l.b.err / (b * b)))
+    // The lags of one autocorrelation are correlated: the fit's error is no
+    // statistical error of tau.
+    let err = l.b.err / (b * b);
+    Some(Est::new(-1.0 / b, err, Method::CorrelatedFit(l.n)))
+}
+
+/// Most groups [`diffusion_of`] splits the tracers into for the error of `D`.
+pub const GROUPS: usize = 8;
+
+/// A diffusion coefficient from tracer trajectories: the MSD of them all, the
+/// fit of [`diffusion`] on it (its intercept `fit.a` has the fit's residual
+/// error, which ignores the correlation between lags) and `d`, the same
+/// intercept with the statistical error of [`diffusion_of`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Diffusion {
+    /// `g(j dt)`, `j = 1..`, over every tracer and time origin.
+    pub msd: Vec<f64>,
+    /// Fit of `g / (2 dim t)` against `1/t`.
+    pub fit: Line,
+    /// `D`: `fit.a.value` with the scatter between tracer groups as its error.
+    pub d: Est,
+}
+
+/// The lags `lo..=hi` of the diffusion fit on an MSD of `len` lags out of a
+/// longest `max_lag`: the second quarter of the lags (from 1/8 to 1/2 of
+/// `max_lag`), past the short-time regime, before the statistics thin out.
+/// `None` with too few lags.
+pub fn fit_lags(max_lag: usize, len: usize) -> Option<(usize, usize)> {
+    let lo = (max_lag / 8).max(1);
+    let hi = (max_lag / 2).max(lo + 2).min(len);
+    (hi > lo).then_some((lo, hi))
+}
+
+/// The fit of [`diffusion`] on the lags of [`fit_lags`] of the MSD `g`
+/// (`g[j - 1]` at lag `j`, `dt` apart).
+pub fn fit_msd(g: &[f64], max_lag: usize, dt: f64, dim: usize) -> Option<Line> {
+    let (lo, hi) = fit_lags(max_lag, g.len())?;
+    let t: Vec<f64> = (lo..=hi).map(|j| j as f64 * dt).collect();
+    diffusion(&t, &g[lo - 1..hi], dim)
+}
+
+/// `D` of the unwrapped trajectories `trajs` (sampled every `dt`, lags up to
+/// `max_lag`), its error the scatter between independent groups of tracers:
+/// tracer `i` goes to group `i % G`, `G = min(GROUPS, tracers)`, each group's
+/// `D` is fitted as the whole's, and `err = sd(group D) / sqrt(G)` (the whole's
+/// `D` is the mean of the groups' when they are of equal size, since the fit is
+/// linear in the MSD). With one tracer there is no error (NaN): combine seeds.
+pub fn diffusion_of(
+    trajs: &[Vec<[f64; 3]>],
+    dim: usize,
+    dt: f64,
+    max_lag: usize,
+) -> Option<Diffusion> {
+    let g_all = msd(trajs, dim, max_lag);
+    let fit = fit_msd(&g_all, max_lag, dt, dim)?;
+    let g = GROUPS.min(trajs.len());
+    let d = if g >= 2 {
+        let ds: Vec<f64> = (0..g)
+            .filter_map(|k| {
+                let group: Vec<Vec<[f64; 3]>> = trajs.iter().skip(k).step_by(g).cloned().collect();
+                fit_msd(&msd(&group, dim, max_lag), max_lag, dt, dim).map(|l| l.a.value)
+            })
+            .collect();
+        Est::new(fit.a.value, scatter(&ds), Method::Groups(ds.len()))
+    } else {
+        Est::new(fit.a.value, f64::NAN, Method::None)
+    };
+    Some(Diffusion { msd: g_all, fit, d })
+}
+
+/// The standard error of the mean of independent estimates `x`:
+/// `sd(x) / sqrt(n)` (NaN with fewer than two).
+pub fn scatter(x: &[f64]) -> f64 {
+    let n = x.len();
+    if n < 2 {
+        return f64::NAN;
+    }
+    let m = mean(x);
+    let var = x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / (n - 1) as f64;
+    (var / n as f64).sqrt()
 }
 
 #[cfg(test)]
@@ -234,5 +320,55 @@ mod tests {
         for j in [1usize, 3, 10] {
             assert!((c[j] - a.powf(j as f64)).abs() < 0.03, "C({j}) = {}", c[j]);
         }
+    }
+    /// The printed error of `D` is its statistical error: over repeats of 16
+    /// independent random walks with a known `D`, the error from the scatter of
+    /// tracer groups is within a factor 2 of the actual standard deviation of
+    /// the estimate; the fit's residual error (the old one) is far below it.
+    #[test]
+    fn the_error_of_d_is_the_scatter_of_the_estimate_over_repeats() {
+        let (d, dt, l) = (0.37f64, 0.5f64, 10.0);
+        let (walkers, samples, repeats) = (16, 200, 120);
+        let mut r = Rng::new(7);
+        let (mut values, mut errs, mut fit_errs) = (Vec::new(), Vec::new(), Vec::new());
+        for _ in 0..repeats {
+            let trajs: Vec<Vec<[f64; 3]>> = (0..walkers)
+                .map(|_| {
+                    let mut x = [0.0; 3];
+                    let t: Vec<[f64; 3]> = (0..samples)
+                        .map(|_| {
+                            for v in x.iter_mut() {
+                                *v += (2.0 * d * dt).sqrt() * r.normal();
+                            }
+                            x.map(|v: f64| v - l * (v / l).floor())
+                        })
+                        .collect();
+                    unwrap(&t, [l; 3])
+                })
+                .collect();
+            let e = diffusion_of(&trajs, 3, dt, samples / 2).unwrap();
+            assert_eq!(e.d.method, Method::Groups(GROUPS));
+            values.push(e.d.value);
+            errs.push(e.d.err);
+            fit_errs.push(e.fit.a.err);
+        }
+        let sd = scatter(&values) * (repeats as f64).sqrt();
+        let err = mean(&errs);
+        let fit_err = mean(&fit_errs);
+        assert!((mean(&values) / d - 1.0).abs() < 4.0 * sd / d / (repeats as f64).sqrt());
+        let ratio = err / sd;
+        assert!(
+            (0.5..2.0).contains(&ratio),
+            "group error {err:.3e} vs sd {sd:.3e}"
+        );
+        // The fit's residual error ignores the correlation between lags.
+        let old = fit_err / sd;
+        assert!(
+            !(0.5..2.0).contains(&old),
+            "fit error {fit_err:.3e} vs sd {sd:.3e}"
+        );
+        println!(
+            "sd {sd:.3e}: group error {err:.3e} ({ratio:.2}x), fit error {fit_err:.3e} ({old:.3}x)"
+        );
     }
 }

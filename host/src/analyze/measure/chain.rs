@@ -2,7 +2,7 @@
 //! centres of mass, Rouse modes, the structure factor and the bond lengths.
 
 use super::super::data::{Obs, TraceData};
-use super::super::estimate::{self as est, BLOCKS, Est, Line};
+use super::super::estimate::{self as est, BLOCKS, Est, Line, Method};
 use super::transpose;
 use serde::Serialize;
 
@@ -25,8 +25,12 @@ pub struct ChainResult {
     pub tau_g: Option<Est>,
     /// Centre-of-mass MSD `g(j dt_obs)`, `j = 1..`, when the trace has `com`.
     pub msd: Vec<f64>,
-    /// Fit of `g / (2 dim t)` against `1/t`; `a` is `D_L`.
+    /// Fit of `g / (2 dim t)` against `1/t`; `a` is `D_L` with the fit's
+    /// residual error (lags are correlated: not a statistical error).
     pub d_fit: Option<Line>,
+    /// `D_L` (the intercept of `d_fit`), its error the scatter between
+    /// independent groups of chains ([`est::diffusion_of`]); none with one chain.
+    pub d_l: Option<Est>,
     /// Box-size corrected `D_inf = D_L + 2.837297 kT / (6 pi eta L)` (3D cubic box).
     pub d_inf: Option<Est>,
     /// Rouse modes, when the trace has them.
@@ -149,7 +153,7 @@ fn bonds(t: &TraceData, skip: f64) -> Option<BondResult> {
         frames: frames.len(),
         samples,
         mean: est::block_average(&means, BLOCKS),
-        rms: Est::new(rms, b2.err / (2.0 * rms)),
+        rms: Est::new(rms, b2.err / (2.0 * rms), b2.method),
         max_frames,
         max_run,
         beyond_0_9_r0: beyond as f64 / samples as f64,
@@ -180,6 +184,7 @@ pub(super) fn chains(t: &TraceData, obs: &[&Obs], dt_obs: f64, skip: f64) -> Cha
 
     let mut msd = Vec::new();
     let mut d_fit = None;
+    let mut d_l = None;
     let mut d_inf = None;
     let coms: Vec<&Vec<[f64; 3]>> = obs.iter().filter_map(|o| o.com.as_ref()).collect();
     if coms.len() == obs.len() && obs.len() > 2 {
@@ -188,22 +193,21 @@ pub(super) fn chains(t: &TraceData, obs: &[&Obs], dt_obs: f64, skip: f64) -> Cha
             .iter()
             .map(|tr| est::unwrap(tr, bl))
             .collect();
-        msd = est::msd(&trajs, dim, max_lag);
-        // Fit D(t) on the second quarter of the lags: past the short-time regime,
-        // before the statistics thin out.
-        let lo = (max_lag / 8).max(1);
-        let hi = (max_lag / 2).max(lo + 2).min(msd.len());
-        if hi > lo {
-            let tt: Vec<f64> = (lo..=hi).map(|j| j as f64 * dt_obs).collect();
-            d_fit = est::diffusion(&tt, &msd[lo - 1..hi], dim);
+        match est::diffusion_of(&trajs, dim, dt_obs, max_lag) {
+            Some(d) => {
+                msd = d.msd;
+                d_fit = Some(d.fit);
+                d_l = Some(d.d);
+            }
+            None => msd = est::msd(&trajs, dim, max_lag),
         }
-        if let Some(f) = d_fit
+        if let Some(d) = d_l
             && dim == 3
             && cfg.eta > 0.0
         {
             let l = bl[0];
             let corr = est::finite_box(0.0, cfg.kt as f64, cfg.eta as f64, l);
-            d_inf = Some(Est::new(f.a.value + corr, f.a.err));
+            d_inf = Some(Est::new(d.value + corr, d.err, d.method));
         }
     }
 
@@ -274,7 +278,7 @@ pub(super) fn chains(t: &TraceData, obs: &[&Obs], dt_obs: f64, skip: f64) -> Cha
         (n > 1.0).then(|| {
             let rel = (rg2.err / rg2.value).hypot(2.0 * b.rms.err / b.rms.value);
             let v = rg2.value / ideal;
-            Est::new(v, v * rel)
+            Est::new(v, v * rel, Method::Propagated)
         })
     });
     ChainResult {
@@ -287,6 +291,7 @@ pub(super) fn chains(t: &TraceData, obs: &[&Obs], dt_obs: f64, skip: f64) -> Cha
         tau_g,
         msd,
         d_fit,
+        d_l,
         d_inf,
         rouse,
         k,

@@ -1,7 +1,7 @@
 //! Chain measurements of several traces combined by chain length, and the
 //! exponents across chain lengths.
 
-use super::super::estimate::{self as est, Est};
+use super::super::estimate::{self as est, Est, Method};
 use super::{ChainResult, TraceResult};
 use serde::Serialize;
 
@@ -40,7 +40,7 @@ pub fn combine(x: &[Option<Est>]) -> Option<Est> {
     let m = v.iter().map(|e| e.value).sum::<f64>() / n as f64;
     let prop = v.iter().map(|e| e.err * e.err).sum::<f64>().sqrt() / n as f64;
     if n == 1 {
-        return Some(Est::new(m, prop));
+        return Some(Est::new(m, prop, v[0].method));
     }
     let var = v.iter().map(|e| (e.value - m) * (e.value - m)).sum::<f64>() / (n - 1) as f64;
     let scatter = (var / n as f64).sqrt();
@@ -49,7 +49,7 @@ pub fn combine(x: &[Option<Est>]) -> Option<Est> {
     } else {
         scatter
     };
-    Some(Est::new(m, err))
+    Some(Est::new(m, err, Method::Runs(n)))
 }
 
 /// Group traces by chain length (ascending).
@@ -74,17 +74,17 @@ pub fn groups(results: &[TraceResult]) -> Vec<Group> {
             let np = cs.iter().map(|c| c.rouse.len()).min().unwrap_or(0);
             let rouse = (0..np)
                 .map(|p| {
-                    let x2 = pick(&|c| Some(c.rouse[p].x2)).unwrap_or(Est::new(f64::NAN, f64::NAN));
+                    let x2 = pick(&|c| Some(c.rouse[p].x2)).unwrap_or(Est::bare(f64::NAN));
                     (p + 1, x2, pick(&|c| c.rouse[p].tau))
                 })
                 .collect();
             Group {
                 beads: n,
                 traces: cs.len(),
-                rg2: pick(&|c| Some(c.rg2)).unwrap_or(Est::new(f64::NAN, f64::NAN)),
-                re2: pick(&|c| Some(c.re2)).unwrap_or(Est::new(f64::NAN, f64::NAN)),
+                rg2: pick(&|c| Some(c.rg2)).unwrap_or(Est::bare(f64::NAN)),
+                re2: pick(&|c| Some(c.re2)).unwrap_or(Est::bare(f64::NAN)),
                 tau_g: pick(&|c| c.tau_g),
-                d: pick(&|c| c.d_fit.map(|f| f.a)),
+                d: pick(&|c| c.d_l),
                 d_inf: pick(&|c| c.d_inf),
                 nu_sk: pick(&|c| c.nu_sk),
                 rouse,

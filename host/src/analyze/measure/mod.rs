@@ -5,10 +5,12 @@
 pub mod chain;
 pub mod flow;
 pub mod group;
+pub mod temperature;
 
 pub use chain::{BOND_BIN, BondResult, ChainResult, RouseMode};
 pub use flow::{Balance, FlowResult};
 pub use group::{Group, Scaling, combine, groups, scaling};
+pub use temperature::TemperatureResult;
 
 use super::data::TraceData;
 use super::estimate::{self as est, BLOCKS, Est};
@@ -52,6 +54,9 @@ pub struct TraceResult {
     /// `d_i = sum_j W(r_ij)` (a number density; block average over the
     /// observations used), when the trace has it.
     pub summation_density: Option<Est>,
+    /// Temperatures over the set `kT`: per axis, mean, per kind, and in a flow
+    /// the peculiar ones.
+    pub temperature: Option<TemperatureResult>,
 }
 
 /// Column `c` of each row, for `c < n` (rows too short for a column are
@@ -109,12 +114,13 @@ pub fn measure(t: &TraceData, s: &Settings) -> TraceResult {
     let sums: Vec<f64> = obs.iter().map(|o| o.summation_density.mean).collect();
     let summation_density = (!sums.is_empty() && sums.iter().all(|&d| d > 0.0))
         .then(|| est::block_average(&sums, BLOCKS));
+    let is_flow = matches!(cfg.body, BodyForce::ReversePoiseuille { .. });
+    let temperature = temperature::temperature(t, obs, skip, prof, is_flow);
     let kt = cfg.kt as f64;
-    let temperature_ratio = kind_temperature.as_ref().filter(|_| kt > 0.0).map(|k| {
-        k.iter()
-            .map(|e| Est::new(e.value / kt, e.err / kt))
-            .collect()
-    });
+    let temperature_ratio = kind_temperature
+        .as_ref()
+        .filter(|_| kt > 0.0)
+        .map(|k| k.iter().map(|e| e.scaled(1.0 / kt)).collect());
     TraceResult {
         path: t.path.clone(),
         scene: spec.name.clone(),
@@ -127,5 +133,6 @@ pub fn measure(t: &TraceData, s: &Settings) -> TraceResult {
         kind_temperature,
         temperature_ratio,
         summation_density,
+        temperature,
     }
 }

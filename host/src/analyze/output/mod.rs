@@ -33,14 +33,29 @@ const RATIO: ErrorStyle = ErrorStyle {
     sep: " ± ",
 };
 
-/// `value ± err` in scientific notation (the value alone without a finite error).
+/// `x` in the style `s`: `value ± err` when the error is statistical, else the
+/// value with the fit's residual error apart (it is no error bar).
+fn shown(x: &Est, s: ErrorStyle) -> String {
+    if x.method.statistical() {
+        return with_error(x.value, x.err, s);
+    }
+    let v = with_error(x.value, f64::NAN, s);
+    if x.err.is_finite() {
+        format!("{v} (fit residual {:.1e})", x.err)
+    } else {
+        v
+    }
+}
+
+/// `value ± err` in scientific notation (the value alone without a statistical
+/// error).
 fn e(x: &Est) -> String {
-    with_error(x.value, x.err, SCIENTIFIC)
+    shown(x, SCIENTIFIC)
 }
 
 /// A ratio near 1 with its error.
 fn ratio(x: &Est) -> String {
-    with_error(x.value, x.err, RATIO)
+    shown(x, RATIO)
 }
 
 /// [`e`], or `n/a`.

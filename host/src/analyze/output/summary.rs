@@ -3,7 +3,7 @@
 use super::super::Report;
 use super::super::estimate::Est;
 use super::super::estimate::Rheo;
-use super::super::measure::FlowResult;
+use super::super::measure::{FlowResult, TemperatureResult, TraceResult};
 use super::{e, oe, ratio};
 use std::fmt::Write as _;
 
@@ -48,12 +48,17 @@ pub fn summary(r: &Report) -> String {
                 );
             }
             let _ = writeln!(s, "  tau_G (C_G on [0.1, 1]) = {}", oe(&c.tau_g));
-            if let Some(f) = &c.d_fit {
+            if let (Some(f), Some(d)) = (&c.d_fit, &c.d_l) {
                 let _ = writeln!(
                     s,
-                    "  D_L = {} (g/(2 dim t) vs 1/t, {} lags), D_inf = {}",
-                    e(&f.a),
+                    "  D_L = {} (g/(2 dim t) vs 1/t, {} lags; error: {}), D_inf = {}",
+                    e(d),
                     f.n,
+                    if d.err.is_finite() {
+                        d.method.describe()
+                    } else {
+                        "none with one chain, combine seeds".into()
+                    },
                     oe(&c.d_inf)
                 );
             }
@@ -75,22 +80,9 @@ pub fn summary(r: &Report) -> String {
                 );
             }
         }
-        if let Some(k) = &t.kind_temperature {
-            let list: Vec<String> = k.iter().map(e).collect();
-            match &t.temperature_ratio {
-                Some(r) => {
-                    let ratios: Vec<String> = r.iter().map(ratio).collect();
-                    let _ = writeln!(
-                        s,
-                        "  kinetic temperature by kind: T/kT = {} (T = {})",
-                        ratios.join(", "),
-                        list.join(", ")
-                    );
-                }
-                None => {
-                    let _ = writeln!(s, "  kinetic temperature by kind: {}", list.join(", "));
-                }
-            }
+        match &t.temperature {
+            Some(tr) => temperature_summary(&mut s, tr),
+            None => kind_summary(&mut s, t),
         }
         if let Some(f) = &t.flow {
             flow_summary(&mut s, f);
@@ -134,6 +126,54 @@ pub fn summary(r: &Report) -> String {
         let _ = writeln!(s, "warning: {w}");
     }
     s
+}
+
+/// The kinetic temperatures over the set `kT`, the skip stated; in a flow, what
+/// they include and the peculiar ones.
+fn temperature_summary(s: &mut String, t: &TemperatureResult) {
+    let list = |x: &[Est]| x.iter().map(ratio).collect::<Vec<_>>().join(", ");
+    let _ = writeln!(
+        s,
+        "  temperature T/kT (kT = {:.4e}; {} observations after skipping the first {}): mean {}, per axis {}, per kind {}",
+        t.kt_set,
+        t.observations,
+        t.skipped,
+        ratio(&t.mean),
+        list(&t.axes),
+        list(&t.kinds)
+    );
+    if t.includes_mean_flow {
+        let _ = writeln!(
+            s,
+            "  these temperatures include the mean flow (only the centre-of-mass velocity is removed)"
+        );
+        match (&t.peculiar_mean, &t.peculiar_axes) {
+            (Some(m), Some(a)) => {
+                let _ = writeln!(
+                    s,
+                    "  peculiar temperature T/kT: mean {}, per axis {} ({})",
+                    ratio(m),
+                    list(a),
+                    t.note.as_deref().unwrap_or("")
+                );
+            }
+            _ => {
+                let _ = writeln!(
+                    s,
+                    "  {}",
+                    t.note.as_deref().unwrap_or("no peculiar temperature")
+                );
+            }
+        }
+    }
+}
+
+/// The kinetic temperature by kind, for a trace without the set `kT`.
+fn kind_summary(s: &mut String, t: &TraceResult) {
+    if let Some(k) = &t.kind_temperature {
+        let list: Vec<String> = k.iter().map(e).collect();
+        let _ = writeln!(s, "  kinetic temperature by kind: {}", list.join(", "));
+    }
 }
 
 /// The summation density, and in a flow its ratio to the count density.
