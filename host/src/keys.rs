@@ -304,6 +304,13 @@ pub const KEYS: &[Key] = &[
         "Rouse modes X_p, p = 1..P, per chain in /observables (`rouse`)",
     ),
     key(
+        "output.tracers",
+        "integer",
+        "-",
+        "0 to the solvent particles (optional, default 0: none)",
+        "unwrapped positions of K evenly spaced solvent particles in /observables (`tracers`)",
+    ),
+    key(
         "output.structure_factor",
         "integer",
         "-",

@@ -483,3 +483,70 @@ fn a_resumed_run_is_joined_to_the_run_it_continues() {
     );
     assert_eq!(two["traces"].as_array().unwrap().len(), 2);
 }
+
+/// A small 2D solvent with 64 one-bead chains: the solvent tracers' `D` agrees
+/// with the one-bead chains' (the same particles but for their kind) within
+/// their combined errors, each error the scatter of tracer groups; a run without
+/// tracers writes the same trace as one with `output.tracers = 0`; too many
+/// tracers are refused.
+#[test]
+fn solvent_tracers_diffuse_like_one_bead_chains() {
+    let d = scratch();
+    let scene = [
+        "run",
+        "melt-2d",
+        "--set",
+        "box.n=[16,16,1]",
+        "--set",
+        "chains.beads=1",
+        "--set",
+        "chains.count=64",
+        "--set",
+        "output.chains=true",
+        "--steps",
+        "2000",
+        "--observe-every",
+        "5",
+        "--frames-every",
+        "0",
+        "-q",
+    ];
+    let with = |extra: &[&'static str], out: &'static str| {
+        let mut a = scene.to_vec();
+        a.extend(extra);
+        a.extend(["--out", out]);
+        ok(d.path(), &a);
+    };
+    with(&["--set", "output.tracers=64"], "t.mcap");
+    let r = json(d.path(), &["analyze", "t.mcap", "--json"]);
+    let t = &r["traces"][0];
+    let sol = &t["solvent"]["d"];
+    let bead = &t["chain"]["d_l"];
+    assert_eq!(t["solvent"]["tracers"], 64);
+    assert_eq!(sol["method"], "scatter of 8 independent tracer groups");
+    let (a, b) = (f(&sol["value"]), f(&bead["value"]));
+    let err = f(&sol["err"]).hypot(f(&bead["err"]));
+    assert!(a > 0.0 && err > 0.0 && err < 0.5 * a, "{sol} {bead}");
+    assert!(
+        (a - b).abs() < 3.0 * err,
+        "solvent {sol} vs one-bead chains {bead}"
+    );
+    // Without tracers: no field, the same bytes as with zero tracers.
+    with(&[], "none.mcap");
+    with(&["--set", "output.tracers=0"], "zero.mcap");
+    let size = |n: &str| std::fs::metadata(d.path().join(n)).unwrap().len();
+    assert_eq!(size("none.mcap"), size("zero.mcap"));
+    assert!(size("none.mcap") < size("t.mcap"));
+    let r = json(d.path(), &["analyze", "none.mcap", "--json"]);
+    assert!(r["traces"][0]["solvent"].is_null());
+    // More tracers than solvent particles (256 - 64).
+    let mut a = scene.to_vec();
+    a.extend(["--set", "output.tracers=193", "--out", "bad.mcap"]);
+    let o = sdpd(d.path(), &a);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("output.tracers = 193: allowed 0 to 192"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -57,6 +57,9 @@ pub struct Output {
     pub structure_factor: u32,
     /// Irving-Kirkwood `tau_xy`, `N1`, `N2` per slab in `/profiles`.
     pub stress: bool,
+    /// Unwrapped positions of this many solvent particles in `/observables`
+    /// (`tracers`; 0: none).
+    pub tracers: u32,
 }
 
 impl Output {
@@ -72,6 +75,7 @@ impl Output {
             rouse_modes: 0,
             structure_factor: 0,
             stress: false,
+            tracers: 0,
         }
     }
 
@@ -270,6 +274,8 @@ struct OutputT {
     structure_factor: u32,
     #[serde(default)]
     stress: bool,
+    #[serde(default)]
+    tracers: u32,
 }
 
 // ---------------------------------------------------------------- parsing

@@ -344,6 +344,7 @@ pub(super) fn validate(f: File, src: &Source) -> Result<Spec> {
             rouse_modes: out.rouse_modes,
             structure_factor: out.structure_factor,
             stress: out.stress,
+            tracers: out.tracers,
         },
         dt_rule,
         eos_c,
@@ -473,5 +474,17 @@ fn check_params(spec: &Spec, src: &Source) -> Result<()> {
         }
         other => src.bad("box", other),
     })?;
+    // Solvent tracers: at most every particle not in a chain.
+    let chained = spec.lattice.chains as u64 * spec.lattice.beads as u64;
+    let solvent = spec.lattice.sites().saturating_sub(chained);
+    if spec.output.tracers as u64 > solvent {
+        return Err(src.bad(
+            "output.tracers",
+            format!(
+                "output.tracers = {}: allowed 0 to {solvent} (the solvent particles of this scene)",
+                spec.output.tracers
+            ),
+        ));
+    }
     Ok(())
 }

@@ -294,7 +294,11 @@ pub fn observables_schema() -> Value {
                 "description": "Rouse modes rouse[chain][p-1] = X_p = (1/N) sum_n cos(p pi (n - 1/2)/N) r_n (output.rouse_modes)"},
             "k": {"type": "array", "items": number(), "description": "wave numbers of sk (output.structure_factor)"},
             "sk": {"type": "array", "items": {"type": "array", "items": number()},
-                "description": "single-chain structure factor sk[chain][i] = S(k[i]) = (1/N) sum_ij sin(k r_ij)/(k r_ij)"}
+                "description": "single-chain structure factor sk[chain][i] = S(k[i]) = (1/N) sum_ij sin(k r_ij)/(k r_ij)"},
+            "tracers": {"type": "array", "items": vec3_schema("unwrapped position"),
+                "description": "unwrapped positions of K solvent particles, evenly spaced among the particles in no chain (output.tracers): each the previous sample plus the minimum image of its displacement since, from its stored position at the trace's first observation"},
+            "tracer_ids": {"type": "array", "items": {"type": "integer", "minimum": 0},
+                "description": "particle indices of tracers, in their order (first message of a trace only)"}
         }
     })
 }

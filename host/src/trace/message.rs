@@ -56,6 +56,12 @@ pub struct Observables {
     /// Single-chain structure factor `sk[chain][i] = S(k[i])`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sk: Option<Vec<Vec<f64>>>,
+    /// Unwrapped positions of the solvent tracers (`output.tracers`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tracers: Option<Vec<[f64; 3]>>,
+    /// The particle indices of `tracers`, on a trace's first message only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tracer_ids: Option<Vec<u32>>,
 }
 
 /// Statistics over the particles of the SPH summation density
@@ -104,6 +110,8 @@ impl Observables {
             rouse: None,
             k: None,
             sk: None,
+            tracers: None,
+            tracer_ids: None,
         }
     }
 }

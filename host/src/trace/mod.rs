@@ -50,6 +50,55 @@ pub struct Trace {
     last_frame: Option<u64>,
     last_obs: Option<u64>,
     last_temperature: Real,
+    /// Solvent tracers: particle indices, their last stored positions and
+    /// their unwrapped positions.
+    tracers: Tracers,
+}
+
+/// The solvent tracers of a trace (`output.tracers`), chosen at the first
+/// observation.
+#[derive(Default)]
+struct Tracers {
+    ids: Vec<u32>,
+    last: Vec<Vec3>,
+    unwrapped: Vec<Vec3>,
+}
+
+impl Tracers {
+    /// `k` particle indices evenly spaced among those in no chain.
+    fn choose(sim: &Sim<'_>, k: usize) -> Vec<u32> {
+        let mut chained = vec![false; sim.len()];
+        for c in sim.chains() {
+            for i in c.first as usize..(c.first + c.len) as usize {
+                if let Some(x) = chained.get_mut(i) {
+                    *x = true;
+                }
+            }
+        }
+        let solvent: Vec<u32> = (0..sim.len() as u32)
+            .filter(|&i| !chained[i as usize])
+            .collect();
+        let k = k.min(solvent.len());
+        (0..k).map(|j| solvent[j * solvent.len() / k]).collect()
+    }
+
+    /// Advance the unwrapped positions to the current state (choosing the
+    /// tracers first if there are none yet); `true` on the first call.
+    fn advance(&mut self, sim: &Sim<'_>, k: usize) -> bool {
+        let pos = sim.positions();
+        if self.ids.is_empty() {
+            self.ids = Self::choose(sim, k);
+            self.last = self.ids.iter().map(|&i| pos[i as usize]).collect();
+            self.unwrapped = self.last.clone();
+            return true;
+        }
+        for (j, &i) in self.ids.iter().enumerate() {
+            let now = pos[i as usize];
+            self.unwrapped[j] += sim.min_image(now - self.last[j]);
+            self.last[j] = now;
+        }
+        false
+    }
 }
 
 fn time_json(ticks: u64) -> Value {
@@ -194,6 +243,7 @@ impl Trace {
             last_frame: None,
             last_obs: None,
             last_temperature: 0.0,
+            tracers: Tracers::default(),
         })
     }
 
@@ -359,6 +409,14 @@ impl Trace {
     /// The optional per-chain observables the scene asked for.
     fn extras(&mut self, sim: &Sim<'_>, o: &mut Observables) {
         let chains = sim.chains().len();
+        if self.output.tracers > 0 {
+            let first = self.tracers.advance(sim, self.output.tracers as usize);
+            let r = &self.tracers.unwrapped;
+            o.tracers = Some(r.iter().map(|x| [num(x.x), num(x.y), num(x.z)]).collect());
+            if first {
+                o.tracer_ids = Some(self.tracers.ids.clone());
+            }
+        }
         if self.output.chains {
             o.com = Some(
                 (0..chains)

@@ -5,11 +5,13 @@
 pub mod chain;
 pub mod flow;
 pub mod group;
+pub mod solvent;
 pub mod temperature;
 
 pub use chain::{BOND_BIN, BondResult, ChainResult, RouseMode};
 pub use flow::{Balance, FlowResult};
 pub use group::{Group, Scaling, combine, groups, scaling};
+pub use solvent::SolventResult;
 pub use temperature::TemperatureResult;
 
 use super::data::TraceData;
@@ -57,6 +59,8 @@ pub struct TraceResult {
     /// Temperatures over the set `kT`: per axis, mean, per kind, and in a flow
     /// the peculiar ones.
     pub temperature: Option<TemperatureResult>,
+    /// Diffusion of the solvent tracers, when the trace has them.
+    pub solvent: Option<SolventResult>,
 }
 
 /// Column `c` of each row, for `c < n` (rows too short for a column are
@@ -134,5 +138,6 @@ pub fn measure(t: &TraceData, s: &Settings) -> TraceResult {
         temperature_ratio,
         summation_density,
         temperature,
+        solvent: solvent::solvent(t, obs, dt_obs),
     }
 }

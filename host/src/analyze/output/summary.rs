@@ -87,6 +87,16 @@ pub fn summary(r: &Report) -> String {
         if let Some(f) = &t.flow {
             flow_summary(&mut s, f);
         }
+        if let Some(v) = &t.solvent {
+            let _ = writeln!(
+                s,
+                "  solvent tracers {}: D = {} (g/(2 dim t) vs 1/t, {} lags; error: {})",
+                v.tracers,
+                e(&v.d),
+                v.d_fit.n,
+                v.d.method.describe()
+            );
+        }
         if let Some(d) = &t.summation_density {
             density_summary(&mut s, d, t.flow.as_ref());
         }
