@@ -271,7 +271,7 @@ pub fn observables_schema() -> Value {
         "title": "sdpd.Observables",
         "description": "Observables of one state, computed by sdpd::observe. Units are the scene's.",
         "type": "object",
-        "required": ["step", "time", "temperature", "mean_temperature", "kinetic_energy", "momentum", "density", "max_bond_stretch", "rg2", "re2"],
+        "required": ["step", "time", "temperature", "mean_temperature", "kinetic_energy", "momentum", "summation_density", "max_bond_stretch", "rg2", "re2"],
         "additionalProperties": false,
         "properties": {
             "step": {"type": "integer", "minimum": 0, "description": "step counter"},
@@ -280,8 +280,8 @@ pub fn observables_schema() -> Value {
             "mean_temperature": {"type": "number", "description": "mean of the per-axis temperatures over dim axes"},
             "kinetic_energy": {"type": "number", "description": "sum m v^2 / 2"},
             "momentum": vec3_schema("total momentum sum m v"),
-            "density": {"type": "object", "required": ["min", "mean", "max"], "additionalProperties": false,
-                "description": "number density d_i statistics",
+            "summation_density": {"type": "object", "required": ["min", "mean", "max"], "additionalProperties": false,
+                "description": "statistics over the particles of the SPH summation density d_i = sum_j W(r_ij), self term included: a number density per unit volume (area in 2D), the mass density of particle i is m_i d_i (called density in older traces)",
                 "properties": {"min": number(), "mean": number(), "max": number()}},
             "max_bond_stretch": {"type": "number", "minimum": 0, "description": "largest r / R0 of any bond (0 without bonds)"},
             "kind_temperature": {"type": "array", "items": number(),
@@ -294,7 +294,11 @@ pub fn observables_schema() -> Value {
                 "description": "Rouse modes rouse[chain][p-1] = X_p = (1/N) sum_n cos(p pi (n - 1/2)/N) r_n (output.rouse_modes)"},
             "k": {"type": "array", "items": number(), "description": "wave numbers of sk (output.structure_factor)"},
             "sk": {"type": "array", "items": {"type": "array", "items": number()},
-                "description": "single-chain structure factor sk[chain][i] = S(k[i]) = (1/N) sum_ij sin(k r_ij)/(k r_ij)"}
+                "description": "single-chain structure factor sk[chain][i] = S(k[i]) = (1/N) sum_ij sin(k r_ij)/(k r_ij)"},
+            "tracers": {"type": "array", "items": vec3_schema("unwrapped position"),
+                "description": "unwrapped positions of K solvent particles, evenly spaced among the particles in no chain (output.tracers): each the previous sample plus the minimum image of its displacement since, from its stored position at the trace's first observation"},
+            "tracer_ids": {"type": "array", "items": {"type": "integer", "minimum": 0},
+                "description": "particle indices of tracers, in their order (first message of a trace only)"}
         }
     })
 }
@@ -306,7 +310,7 @@ pub fn profiles_schema() -> Value {
         "title": "sdpd.Profiles",
         "description": "Profiles along y over slabs of equal width, computed by sdpd::observe::profile.",
         "type": "object",
-        "required": ["step", "time", "y", "vx", "count", "density"],
+        "required": ["step", "time", "y", "vx", "count", "number_density"],
         "additionalProperties": false,
         "properties": {
             "step": {"type": "integer", "minimum": 0},
@@ -314,8 +318,8 @@ pub fn profiles_schema() -> Value {
             "y": {"type": "array", "items": number(), "description": "slab centres along y"},
             "vx": {"type": "array", "items": number(), "description": "mean v_x of each slab (0 when empty)"},
             "count": {"type": "array", "items": {"type": "integer", "minimum": 0}, "description": "particles in each slab"},
-            "density": {"type": "array", "items": {"type": "array", "items": number()},
-                "description": "number density of each kind in each slab: density[kind][slab], per unit volume (area in 2D)"},
+            "number_density": {"type": "array", "items": {"type": "array", "items": number()},
+                "description": "number density of each kind in each slab: number_density[kind][slab], the particle count over the slab volume (area in 2D); called density in older traces"},
             "tau_xy": {"type": "array", "items": number(), "description": "Irving-Kirkwood shear stress of each slab, sigma_yx = -(sum m u_y u_x + sum r_y f_x)/V (output.stress)"},
             "n1": {"type": "array", "items": number(), "description": "first normal-stress difference sigma_xx - sigma_yy of each slab (output.stress)"},
             "n2": {"type": "array", "items": number(), "description": "second normal-stress difference sigma_yy - sigma_zz of each slab (output.stress)"},
