@@ -731,7 +731,11 @@ pub const KEYS: &[Key] = &[
         "output.tracers",
         "integer",
         "-",
-        "0 to the solvent particles (optional, default 0: none)",
+        Rule::Cross {
+            words: "0 to the solvent particles (those in no chain)",
+            bad: "4294967295",
+        },
+        " (optional, default 0: none)",
         "unwrapped positions of K evenly spaced solvent particles in /observables (`tracers`)",
     ),
     key(

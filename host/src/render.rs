@@ -113,6 +113,7 @@ fn value(spec: &Spec, k: &Key) -> Option<String> {
         "output.profile_slabs" => o.profile_slabs.to_string(),
         "output.chains" => o.chains.to_string(),
         "output.rouse_modes" => o.rouse_modes.to_string(),
+        "output.tracers" => o.tracers.to_string(),
         "output.structure_factor" => o.structure_factor.to_string(),
         "output.stress" => o.stress.to_string(),
         // `eos.c`, `time.dt_fraction`: printed as what they set.

@@ -335,10 +335,11 @@ fn si_run_reports_temperature_as_a_ratio() {
     );
     let line = out
         .lines()
-        .find(|l| l.starts_with("kinetic temperature "))
+        .find(|l| l.starts_with("kinetic temperature"))
         .unwrap_or_else(|| panic!("no temperature line in {out}"));
     let ratio: f64 = line
-        .strip_prefix("kinetic temperature T/kT = ")
+        .split("T/kT = ")
+        .nth(1)
         .and_then(|r| r.split_whitespace().next())
         .and_then(|r| r.parse().ok())
         .unwrap_or_else(|| panic!("no T/kT ratio in {line}"));
