@@ -83,12 +83,33 @@ fn a_walled_scene_file_runs_as_the_core_builds_it() {
         repulsion: 20.0,
     });
     assert_eq!(cli, core_hash(&s));
+    // Every observation counts the uses of the safety net: none here (kT = 1 with
+    // the repulsion).
+    let counts = reflections(&d.path().join("o/w.mcap"));
+    assert!(
+        !counts.is_empty() && counts.iter().all(|c| *c == Some(0)),
+        "{counts:?}"
+    );
     // Printed back, the section is kept.
     let shown = ok(d.path(), &["check", &f, "--trial-steps", "0"]);
     assert!(shown.contains("walls      kind 2:"), "{shown}");
     assert!(shown.contains("wall particles"), "{shown}");
     assert!(shown.contains("Mach"), "{shown}");
     assert!(shown.contains("cost       "), "{shown}");
+}
+
+/// The `wall_reflections` of every `/observables` message of a trace.
+fn reflections(trace: &Path) -> Vec<Option<u64>> {
+    let buf = std::fs::read(trace).unwrap();
+    mcap::MessageStream::new(&buf)
+        .unwrap()
+        .map(|m| m.unwrap())
+        .filter(|m| m.channel.topic == "/observables")
+        .map(|m| {
+            let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+            v.get("wall_reflections").map(|c| c.as_u64().unwrap())
+        })
+        .collect()
 }
 
 #[test]
@@ -106,6 +127,12 @@ fn a_sheared_scene_file_runs_as_the_core_builds_it() {
     s.config.body = BodyForce::None;
     s.config.shear = Some(LeesEdwards { gamma_dot: 0.05 });
     assert_eq!(cli, core_hash(&s));
+    // Without walls the observations carry no count.
+    let counts = reflections(&d.path().join("o/s.mcap"));
+    assert!(
+        !counts.is_empty() && counts.iter().all(Option::is_none),
+        "{counts:?}"
+    );
     let shown = ok(d.path(), &["check", &f, "--trial-steps", "0"]);
     assert!(shown.contains("shear      gamma_dot = 0.05"), "{shown}");
     assert!(shown.contains("gamma_dot Ly / 2"), "{shown}");

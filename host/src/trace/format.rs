@@ -284,6 +284,7 @@ pub fn observables_schema() -> Value {
                 "description": "statistics over the particles of the SPH summation density d_i = sum_j W(r_ij), self term included: a number density per unit volume (area in 2D), the mass density of particle i is m_i d_i (called density in older traces)",
                 "properties": {"min": number(), "mean": number(), "max": number()}},
             "max_bond_stretch": {"type": "number", "minimum": 0, "description": "largest r / R0 of any bond (0 without bonds)"},
+            "wall_reflections": {"type": "integer", "minimum": 0, "description": "uses of the walls' safety net (a fluid particle reflected at the first wall row) since this run or segment began; only in walled scenes, and 0 in a proper one"},
             "kind_temperature": {"type": "array", "items": number(),
                 "description": "kinetic temperature of each particle kind, sum over the kind of m |v - u|^2 / (dim n_kind), u the centre-of-mass velocity of all particles, energy units (0 for a kind without particles)"},
             "rg2": per_chain("squared radius of gyration of each chain"),

@@ -37,6 +37,10 @@ pub struct Observables {
     /// Largest `r / R0` of any bond (0 without bonds).
     #[serde(default)]
     pub max_bond_stretch: f64,
+    /// Uses of the walls' safety net since this run (or segment) began
+    /// (`Sim::wall_reflections`); only in walled scenes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall_reflections: Option<u64>,
     /// Kinetic temperature of each particle kind (`sdpd::observe::kind_temperatures`).
     #[serde(default)]
     pub kind_temperature: Vec<f64>,
@@ -100,6 +104,7 @@ impl Observables {
                 max: num(d.max),
             },
             max_bond_stretch: num(observe::max_stretch(sim)),
+            wall_reflections: sim.params().config().walls.map(|_| sim.wall_reflections()),
             kind_temperature: observe::kind_temperatures(sim)[..kinds]
                 .iter()
                 .map(|&t| num(t))
