@@ -361,8 +361,9 @@ const fn walled(body: BodyForce, u_hi: Real) -> Config {
         u_lo: 0.0,
         u_hi,
         extrapolate: true,
-        // At kT = 0 no thermal particle needs keeping out.
-        repulsion: 0.0,
+        // 20 kT/dx for kT up to 1 (the demo's temperature control): no force at
+        // kT = 0, where the fluid stays on its lattice rows at dx/2 from the walls.
+        repulsion: 20.0,
     });
     c
 }

@@ -11,7 +11,7 @@ use sdpd::scene::Placement;
 use sdpd::{BodyForce, BuildError, Config, ParamError, Params, Real, Sim, Sizes, StepError};
 
 /// The presets the page offers, in the order of `sdpd_init`'s index.
-pub const BROWSER_PRESETS: [&str; 3] = ["rpf-2d", "chain-3d", "melt-2d"];
+pub const BROWSER_PRESETS: [&str; 4] = ["rpf-2d", "chain-3d", "melt-2d", "couette-walls"];
 
 /// The page's own lattice for a preset, where it differs from the core's: chain-3d
 /// in a 10^3 box (1000 particles) rather than 14^3 (2744), so that the 3D scene
@@ -246,7 +246,7 @@ pub fn browser_scene(index: u32, seed: f64) -> Result<Scene, Fail> {
     let name = BROWSER_PRESETS.get(index as usize).ok_or(Fail::Range {
         field: "preset",
         value: index as f64,
-        allowed: "0 (rpf-2d), 1 (chain-3d) or 2 (melt-2d)",
+        allowed: "0 (rpf-2d), 1 (chain-3d), 2 (melt-2d) or 3 (couette-walls)",
     })?;
     let mut scene = *preset::find(name).ok_or(Fail::Range {
         field: "preset",

@@ -135,7 +135,7 @@ try {
     await page.goto(url);
     await page.waitForSelector('body[data-ready="1"]');
     const names = await page.$$eval('#preset option', (o) => o.map((x) => x.textContent));
-    assert.deepEqual(names, ['rpf-2d', 'chain-3d', 'melt-2d']);
+    assert.deepEqual(names, ['rpf-2d', 'chain-3d', 'melt-2d', 'couette-walls']);
     await page.waitForFunction(() => Number(document.getElementById('stepcount').textContent) > 0);
     const s0 = await stepCount();
     await page.waitForFunction((s) => Number(document.getElementById('stepcount').textContent) >= s + 10, s0);
@@ -145,7 +145,7 @@ try {
     assert.equal(await text('message'), '');
   });
 
-  for (const [index, name] of ['rpf-2d', 'chain-3d', 'melt-2d'].entries()) {
+  for (const [index, name] of ['rpf-2d', 'chain-3d', 'melt-2d', 'couette-walls'].entries()) {
     await check(`${name}: displayed hash after ${K} steps equals native`, async () => {
       await page.selectOption('#preset', String(index));
       await pause();
@@ -260,8 +260,8 @@ try {
     }
   });
 
-  await check('the first plot: velocity profile with a body force, R_e without', async () => {
-    for (const [index, want] of [[0, 'profile'], [1, 'end-to-end'], [2, 'end-to-end']]) {
+  await check('the first plot: velocity profile of a driven flow, R_e without', async () => {
+    for (const [index, want] of [[0, 'profile'], [1, 'end-to-end'], [2, 'end-to-end'], [3, 'profile']]) {
       await page.selectOption('#preset', String(index));
       await pause();
       await nextFrames();
@@ -324,7 +324,7 @@ try {
     }
     await page.goto(`${url}?preset=7&paused=1`);
     await page.waitForSelector('body[data-ready="1"]');
-    assert.match(await text('message'), /preset = 7 is unknown: allowed rpf-2d \(0\), chain-3d \(1\), melt-2d \(2\)/);
+    assert.match(await text('message'), /preset = 7 is unknown: allowed rpf-2d \(0\), chain-3d \(1\), melt-2d \(2\), couette-walls \(3\)/);
     await page.goto(`${url}?paused=1`);
     await page.waitForSelector('body[data-ready="1"]');
   });

@@ -51,7 +51,7 @@ function throwsCode(fn, code, pattern) {
 const sim = await Sdpd.load(readFileSync(wasmPath));
 const presets = sim.presets();
 presetArgs = Object.fromEntries(presets.map((p) => [p.name, p.args]));
-assert.deepEqual(presets.map((p) => p.name), ['rpf-2d', 'chain-3d', 'melt-2d']);
+assert.deepEqual(presets.map((p) => p.name), ['rpf-2d', 'chain-3d', 'melt-2d', 'couette-walls']);
 
 for (const p of presets) {
   check(`${p.name}: ${K} steps, wasm hash equals native`, () => {
