@@ -385,8 +385,13 @@ pub fn change(
     match param {
         P_KT => cfg.kt = value as Real,
         P_G => {
+            // Between walls a constant force drives a plane Poiseuille flow; in a
+            // periodic box the reverse-Poiseuille pair of forces.
             cfg.body = match cfg.body {
                 BodyForce::None if value == 0.0 => BodyForce::None,
+                _ if cfg.walls.is_some() => {
+                    BodyForce::Constant(sdpd::Vec3::new(value as Real, 0.0, 0.0))
+                }
                 _ => BodyForce::ReversePoiseuille { g: value as Real },
             }
         }
