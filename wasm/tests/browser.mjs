@@ -261,7 +261,7 @@ try {
   });
 
   await check('the first plot: velocity profile of a driven flow, R_e without', async () => {
-    for (const [index, want] of [[0, 'profile'], [1, 'end-to-end'], [2, 'end-to-end'], [3, 'profile']]) {
+    for (const [index, want] of [[0, 'profile'], [3, 'profile'], [1, 'end-to-end'], [2, 'end-to-end']]) {
       await page.selectOption('#preset', String(index));
       await pause();
       await nextFrames();
