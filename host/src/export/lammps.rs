@@ -134,6 +134,27 @@ fn lammps_seed(seed: u64) -> u64 {
     1 + seed % 800_000_000
 }
 
+/// Name of the dump the exported run writes (read by `sdpd import lammps`).
+pub const DUMP: &str = "dump.lammpstrj";
+/// Name of the thermo file the exported run writes.
+pub const THERMO: &str = "thermo.txt";
+/// Name of the resolved scene in the exported folder.
+pub const SCENE: &str = "scene.toml";
+
+fn gcd(a: u64, b: u64) -> u64 {
+    if b == 0 { a } else { gcd(b, a % b) }
+}
+
+/// Steps between the frames of the dump: every step at which the scene's trace
+/// holds `/particles` (`output.frames_every`) or `/observables` (`observe_every`),
+/// i.e. their greatest common divisor; the whole run when it writes neither.
+pub fn dump_every(spec: &Spec) -> u64 {
+    match gcd(spec.output.frames_every, spec.output.observe_every) {
+        0 => spec.steps.max(1),
+        k => k,
+    }
+}
+
 /// Steps between profile blocks: the scene's `/profiles` cadence, or a 400th of the
 /// run when the scene writes none.
 fn profile_every(spec: &Spec) -> u64 {
@@ -143,11 +164,12 @@ fn profile_every(spec: &Spec) -> u64 {
     }
 }
 
-/// Write `data.lmp`, `in.lmp` and `README.txt` into `dir`; returns their paths.
+/// Write `scene.toml` (the resolved scene), `data.lmp`, `in.lmp` and `README.txt` into `dir`; returns their paths.
 /// Call [`check`] first.
 pub fn write(spec: &Spec, sim: &Sim<'_>, dir: &Path) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).input(format!("output folder {}", dir.display()))?;
     let files = [
+        (SCENE, crate::render::to_toml(spec)),
         ("data.lmp", data_file(spec, sim)),
         ("in.lmp", input_file(spec, sim)),
         ("README.txt", readme(spec, sim)),
@@ -322,6 +344,10 @@ pub fn input_file(spec: &Spec, sim: &Sim<'_>) -> String {
     l(&format!(
         "variable        every   index {every}     # steps between profile blocks in {PROFILES}"
     ));
+    l(&format!(
+        "variable        dump    index {}     # steps between frames of {DUMP}",
+        dump_every(spec)
+    ));
     l("");
     l("units           lj");
     l("dimension       3");
@@ -436,10 +462,45 @@ pub fn input_file(spec: &Spec, sim: &Sim<'_>) -> String {
         "fix             sdpd_profiles all ave/chunk 1 1 ${{every}} sdpd_slab vx density/number c_sdpd_rho file {PROFILES}"
     ));
     l("");
+    outputs(&mut l);
     l("thermo_style    custom step time temp press");
     l("thermo          ${every}");
     l("run             ${steps}");
     s
+}
+
+/// The dump and the thermo file `sdpd import lammps` reads.
+fn outputs(l: &mut impl FnMut(&str)) {
+    l(
+        "# every ${dump} steps, all atoms (unwrapped positions, velocities) for `sdpd import lammps`",
+    );
+    l(&format!(
+        "dump            sdpd_dump all custom ${{dump}} {DUMP} id mol type xu yu zu vx vy vz"
+    ));
+    l("dump_modify     sdpd_dump sort id format float %.17g");
+    l("");
+    l("# every ${every} steps: per-axis temperature sum m (v_a - u_a)^2 / (N - 1), kinetic");
+    l(&format!(
+        "# energy and total momentum (sdpd's /observables formulas) into {THERMO}"
+    ));
+    for a in ["x", "y", "z"] {
+        l(&format!("variable        sdpd_mv{a}2 atom mass*v{a}*v{a}"));
+    }
+    l("compute         sdpd_mv2 all reduce sum v_sdpd_mvx2 v_sdpd_mvy2 v_sdpd_mvz2");
+    l("compute         sdpd_ke all ke");
+    for (k, a) in ["x", "y", "z"].iter().enumerate() {
+        l(&format!(
+            "variable        sdpd_t{a} equal (c_sdpd_mv2[{}]-mass(all)*vcm(all,{a})^2)/(count(all)-1)",
+            k + 1
+        ));
+        l(&format!(
+            "variable        sdpd_p{a} equal mass(all)*vcm(all,{a})"
+        ));
+    }
+    l(&format!(
+        "fix             sdpd_thermo all ave/time ${{every}} 1 ${{every}} v_sdpd_tx v_sdpd_ty v_sdpd_tz c_sdpd_ke v_sdpd_px v_sdpd_py v_sdpd_pz file {THERMO} format \" %.17g\""
+    ));
+    l("");
 }
 
 /// The README of the exported folder.
@@ -460,9 +521,16 @@ pub fn readme(spec: &Spec, sim: &Sim<'_>) -> String {
   data.lmp     atoms (atom style hybrid sph bond: id type x y z rho esph cv molecule),
                masses, velocities and bonds of the state sdpd starts from; rho is
                sdpd's summation density m d_i (Lucy kernel, self term included)
+  scene.toml   the resolved scene, for `sdpd import lammps`
   in.lmp       the input script
   profiles.txt written by the run: LAMMPS fix ave/chunk blocks, one per sample
                (`step chunks total`, then `chunk y count vx density rho` per slab)
+  dump.lammpstrj  written by the run: every atom (id mol type xu yu zu vx vy vz)
+               every ${dump} steps
+  thermo.txt   written by the run: step T_x T_y T_z KE P_x P_y P_z every ${every} steps
+
+Back to sdpd: `sdpd import lammps DIR -o TRACE.mcap` (after the run) writes the
+trace `sdpd run` would, from the dump; `sdpd analyze TRACE.mcap` then reads it.
 
 Run (LAMMPS with DPD-SMOOTH, SPH and MOLECULE; in a Python venv,
 `pip install lammps==2025.7.22.4.0 mpich==5.0.2` provides lmp and mpirun, and lmp
@@ -477,7 +545,7 @@ Slurm); LAMMPS decomposes the box over the ranks. Use OMP_NUM_THREADS=1 per rank
 Variables: steps (the scene's steps), density (cont: continuity equation from the
 exported densities, the default; sum: sph/rhosum, which sums with LAMMPS's quadric
 kernel, not Lucy), seed (LAMMPS's random stream), every (steps between profile
-blocks).
+blocks and thermo rows), dump (steps between dump frames).
 
 What differs from `sdpd run` (docs/lammps.md has the full table):
 ",
