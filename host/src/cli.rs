@@ -81,6 +81,9 @@ enum Command {
     Sweep(crate::analyze::SweepArgs),
     /// Write a scene as the input of another engine (LAMMPS).
     Export(crate::export::ExportArgs),
+    /// Make an sdpd trace of another engine's run of an exported scene (LAMMPS).
+    #[command(after_help = "Example:\n  sdpd import lammps run/ -o run.mcap")]
+    Import(crate::export::ImportArgs),
 }
 
 #[derive(Args, Debug)]
@@ -156,6 +159,7 @@ pub fn main() -> i32 {
         Command::Analyze(a) => crate::analyze::cmd_analyze(a),
         Command::Sweep(a) => crate::analyze::cmd_sweep(a),
         Command::Export(a) => crate::export::cmd_export(a),
+        Command::Import(a) => crate::export::cmd_import(a),
     };
     match r {
         Ok(()) => 0,

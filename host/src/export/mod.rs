@@ -5,6 +5,8 @@
 //! writes them in the other engine's formats and refuses what that engine cannot
 //! express exactly.
 
+pub mod dump;
+pub mod import;
 pub mod lammps;
 pub mod profiles;
 
@@ -14,6 +16,8 @@ use crate::setup;
 use clap::Args;
 use sdpd::HeapStore;
 use std::path::PathBuf;
+
+pub use import::{ImportArgs, cmd_import};
 
 /// Options of `sdpd export`.
 #[derive(Args, Debug)]

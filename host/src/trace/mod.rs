@@ -398,6 +398,17 @@ impl Trace {
         }
     }
 
+    /// Write a further metadata record `name` (e.g. where an imported trace came
+    /// from); readers that do not know the name skip it.
+    pub fn metadata(&mut self, name: &str, record: BTreeMap<String, String>) -> Result<()> {
+        self.w
+            .write_metadata(&Metadata {
+                name: name.into(),
+                metadata: record,
+            })
+            .written(format_args!("trace {}: cannot write", self.part.display()))
+    }
+
     /// Finish the current chunk and flush it to the file.
     pub fn flush(&mut self) -> Result<()> {
         self.w
