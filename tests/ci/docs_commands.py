@@ -14,6 +14,8 @@ folder, so that a trace or scene file written by one is there for the next:
 - a scene file named but not written by an earlier command is written first with
   `sdpd scenes show chain-3d` (3D: `export lammps` takes it); the placeholder
   `SCENE` becomes `chain-3d`;
+- `import` (of a LAMMPS run, which the docs check cannot make) runs as
+  `import --help`, which checks the command's name;
 - `recover X.part` gets the trace `X` cut to two thirds as its unfinished trace
   (and `X` removed, as after `kill -9`).
 
@@ -112,6 +114,8 @@ def shorten(cmds):
     out = []
     for no, _, argv, redirect in cmds:
         argv = [PLACEHOLDER if a == "SCENE" else a for a in argv]
+        if argv[:1] == ["import"]:
+            argv = ["import", "--help"]
         if argv[:1] and argv[0] in SHORTENED and "--help" not in argv:
             argv = set_steps(argv, STEPS)
         out.append((no, argv, redirect))
