@@ -8,9 +8,13 @@ The JSON files are `sdpd analyze --json` of each trace. Checks:
      every /observables and /profiles message validates against its schema;
   2. the imported trace's metadata says where it came from (the `sdpd.import`
      record: engine, LAMMPS version, ranks, exported scene and hash = the native's);
-  3. the analyses hold the same quantities: every number the native one estimates
+  3. LAMMPS's own reductions in the run's thermo.txt (per-axis temperature, kinetic
+     energy, momentum) equal the imported /observables of the same steps to 1e-9:
+     the dump holds the states LAMMPS integrated, and sdpd::observe reads them with
+     the formulas the export wrote into in.lmp;
+  4. the analyses hold the same quantities: every number the native one estimates
      the imported one estimates too (null stays null);
-  4. every estimate with an error bar agrees: |a - b| <= K sqrt(ea^2 + eb^2), K = 4
+  5. every estimate with an error bar agrees: |a - b| <= K sqrt(ea^2 + eb^2), K = 4
      (the trajectories differ, LAMMPS integrates the density by continuity and draws
      its own random numbers, so only the statistics can agree). Printed as a table.
      Fitted quantities (relaxation times tau_*, the diffusion fit d_fit, D_L, D_inf,
@@ -77,6 +81,38 @@ def estimates(doc, path=""):
         yield path, doc, None
 
 
+def thermo_check(mcap_path, folder):
+    """Failures where thermo.txt and the imported /observables disagree."""
+    rows = {}
+    for line in open(f"{folder}/thermo.txt"):
+        if line.startswith("#") or not line.strip():
+            continue
+        w = line.split()
+        rows[int(w[0])] = [float(x) for x in w[1:]]
+    out, n = [], 0
+    with open(mcap_path, "rb") as f:
+        for _, _, message in make_reader(f).iter_messages(topics=["/observables"]):
+            d = json.loads(message.data)
+            if d["step"] not in rows:
+                continue
+            n += 1
+            t = rows[d["step"]]
+            ke = d["kinetic_energy"]
+            # Momentum scale: sqrt(2 m KE) with the unit mass of the reduced scenes (the
+            # total momentum is a sum of cancelling terms, so no relative test).
+            pscale = math.sqrt(2 * ke)
+            for a in range(3):
+                if abs(t[a] - d["temperature"][a]) > 1e-9 * abs(t[a]):
+                    out.append(f"step {d['step']}: T[{a}] thermo.txt {t[a]} /observables {d['temperature'][a]}")
+                if abs(t[4 + a] - d["momentum"][a]) > 1e-9 * pscale:
+                    out.append(f"step {d['step']}: P[{a}] thermo.txt {t[4 + a]} /observables {d['momentum'][a]}")
+            if abs(t[3] - ke) > 1e-9 * abs(ke):
+                out.append(f"step {d['step']}: KE thermo.txt {t[3]} /observables {ke}")
+    if n == 0:
+        out.append("no step of thermo.txt in /observables")
+    return out, n
+
+
 def com_frame(report):
     """The slab velocities `flow.vx` less their mean: the body force sums to zero only
     for equal halves, so the whole fluid random-walks along x (lammps_compare.py's
@@ -118,6 +154,9 @@ def main(argv):
         if imp.get("exported_scene_hash") != meta0["sdpd"]["scene_hash"]:
             failures.append(f"{label}: exported_scene_hash {imp.get('exported_scene_hash')} != native scene_hash {meta0['sdpd']['scene_hash']}")
         print(f"   {label}: LAMMPS {imp.get('lammps_version')} on {imp.get('ranks')} rank(s), scene {imp.get('exported_scene')} {imp.get('exported_scene_hash')}")
+        bad, n = thermo_check(mcap_path, imp.get("folder", ""))
+        failures += [f"{label}: {b}" for b in bad[:5]]
+        print(f"   {label}: thermo.txt against /observables at {n} steps: {len(bad)} differences above 1e-9")
         report = com_frame(json.load(open(json_path)))
         e1 = {p: (v, e) for p, v, e in estimates(report)}
         compared = 0

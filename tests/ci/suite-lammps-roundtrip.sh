@@ -6,8 +6,9 @@
 #  2. `sdpd import lammps` makes a trace of each LAMMPS run; `inspect` reads it;
 #  3. `sdpd run` runs the scene natively;
 #  4. tests/ci/lammps_roundtrip.py checks that the imported traces have the native
-#     channels and schemas, and compares `sdpd analyze --json` of each with the
-#     native one: the same quantities present, each within its statistical error.
+#     channels and schemas, that LAMMPS's thermo.txt equals their /observables, and
+#     compares `sdpd analyze --json` of each with the native one: the same
+#     quantities present, each within its statistical error.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$(pwd)
