@@ -39,6 +39,24 @@ pub fn check(spec: &Spec, src: &Source, sim: &Sim<'_>) -> Result<()> {
             ),
         ));
     }
+    if let Some(w) = c.walls {
+        return Err(src.bad(
+            "walls.kind",
+            format!(
+                "walls.kind = {}: {pre}: the export does not write walls yet (a frozen group under fix nve/noforce would hold the wall particles, but not this scene's summation density of the wall particles, its velocity extrapolation or its repulsion): allowed a scene without [walls]",
+                w.kind
+            ),
+        ));
+    }
+    if let Some(le) = c.shear {
+        return Err(src.bad(
+            "shear.gamma_dot",
+            format!(
+                "shear.gamma_dot = {}: {pre}: the export does not write Lees-Edwards shear yet (fix deform xy erate with remap v on a triclinic box): allowed a scene without [shear]",
+                num(le.gamma_dot)
+            ),
+        ));
+    }
     if c.kernel != KernelKind::Lucy {
         return Err(src.bad(
             "kernel.kind",
