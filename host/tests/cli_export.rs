@@ -3,30 +3,9 @@
 
 mod common;
 
-use common::{ok, scratch, sdpd, stderr};
+use common::{ok, scratch, sdpd, section, stderr};
 use sdpd::HeapStore;
 use std::path::Path;
-
-/// The section of a LAMMPS data file after `title` up to the next section, data lines only.
-fn section<'a>(text: &'a str, title: &str) -> Vec<&'a str> {
-    let mut out = Vec::new();
-    let mut inside = false;
-    for line in text.lines() {
-        let t = line.trim();
-        if !inside {
-            inside = t == title || t.starts_with(&format!("{title} #"));
-            continue;
-        }
-        if t.is_empty() {
-            if out.is_empty() {
-                continue;
-            }
-            break;
-        }
-        out.push(t);
-    }
-    out
-}
 
 fn read(dir: &Path, name: &str) -> String {
     std::fs::read_to_string(dir.join(name)).expect(name)

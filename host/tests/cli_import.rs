@@ -4,29 +4,8 @@
 
 mod common;
 
-use common::{ok, repo, scratch, sdpd, stderr};
+use common::{ok, repo, scratch, sdpd, section, stderr};
 use std::path::Path;
-
-/// The data lines of section `title` of `data.lmp`.
-fn section<'a>(text: &'a str, title: &str) -> Vec<&'a str> {
-    let mut out = Vec::new();
-    let mut inside = false;
-    for line in text.lines() {
-        let t = line.trim();
-        if !inside {
-            inside = t == title || t.starts_with(&format!("{title} #"));
-            continue;
-        }
-        if t.is_empty() {
-            if out.is_empty() {
-                continue;
-            }
-            break;
-        }
-        out.push(t);
-    }
-    out
-}
 
 /// A dump of the exported state as LAMMPS writes it, at steps 0 and 10.
 fn dump_of(dir: &Path) -> String {

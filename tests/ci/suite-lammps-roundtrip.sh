@@ -12,37 +12,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$(pwd)
-LAMMPS_VERSION="${LAMMPS_VERSION:-2025.7.22.4.0}"
-MPICH_VERSION="${MPICH_VERSION:-5.0.2}"
-
-venv=tests/ci/.venv
-if [ ! -x "$venv/bin/python" ]; then
-  python3 -m venv "$venv"
-fi
-if ! "$venv/bin/python" - "$LAMMPS_VERSION" "$MPICH_VERSION" <<'PY' 2>/dev/null; then
-import sys
-from importlib import metadata
-sys.exit(0 if metadata.version("lammps") == sys.argv[1]
-         and metadata.version("mpich") == sys.argv[2]
-         and metadata.version("mcap") else 1)
-PY
-  "$venv/bin/pip" install -q --disable-pip-version-check -r tests/ci/requirements.txt \
-    "lammps==$LAMMPS_VERSION" "mpich==$MPICH_VERSION"
-fi
-py="$root/$venv/bin/python"
-lmp="$("$py" -c 'import os, lammps; print(os.path.join(os.path.dirname(lammps.__file__), "lmp"))')"
-[ -x "$lmp" ] || { echo "suite-lammps-roundtrip: no lmp executable at $lmp" >&2; exit 1; }
-export LD_LIBRARY_PATH="$root/$venv/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
-export OMP_NUM_THREADS=1
+. tests/ci/lammps-venv.sh
 
 cargo build --quiet --release --locked -p sdpd-cli
 sdpd="${CARGO_TARGET_DIR:-$root/target}/release/sdpd"
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-
-have_mpirun=0
-[ -x "$venv/bin/mpirun" ] && have_mpirun=1
 
 # lammps DIR RANKS: run in.lmp in DIR on RANKS ranks.
 lammps() {

@@ -38,6 +38,23 @@ fn channel(mut cfg: Config, h: u32, u: [Real; 2], extrapolate: bool) -> (Config,
     (cfg, lattice)
 }
 
+/// The wall particles (kind 1, at rest) of a 2D `lattice` walled by `w`.
+fn wall_particles(lattice: &Lattice, w: &Walls) -> Vec<Particle> {
+    (0..lattice.sites())
+        .map(|k| (k, lattice.site(k)))
+        .filter(|(_, s)| {
+            let y = s[1] as Real + 0.5;
+            y < w.lo || y >= w.hi
+        })
+        .map(|(k, s)| Particle {
+            id: k as u32,
+            kind: 1,
+            pos: Vec3::new(s[0] as Real + 0.5, s[1] as Real + 0.5, 0.0),
+            vel: Vec3::zeros(),
+        })
+        .collect()
+}
+
 /// The mean `v_x` of each fluid row (one slab per lattice row).
 fn fluid_profile(sim: &Sim<'_>, h: u32) -> Vec<Slab> {
     let ny = (h + 2 * NW) as usize;
@@ -372,19 +389,7 @@ fn the_repulsion_pushes_along_the_normal_within_half_a_spacing() {
     let (mut cfg, lattice) = channel(reduced_2d([9.0, 9.0]), 8, [0.0, 0.0], false);
     cfg.kt = 0.0;
     let w = cfg.walls.unwrap();
-    let mut ps = Vec::new();
-    for k in 0..lattice.sites() {
-        let s = lattice.site(k);
-        let y = s[1] as Real + 0.5;
-        if y < w.lo || y >= w.hi {
-            ps.push(Particle {
-                id: k as u32,
-                kind: 1,
-                pos: Vec3::new(s[0] as Real + 0.5, y, 0.0),
-                vel: Vec3::zeros(),
-            });
-        }
-    }
+    let mut ps = wall_particles(&lattice, &w);
     let ds: [Real; 5] = [0.02, 0.1, 0.3, 0.5, 1.5];
     for (k, &d) in ds.iter().enumerate() {
         for (top, y) in [(false, w.lo + d), (true, w.hi - d)] {
@@ -469,19 +474,7 @@ fn a_fluid_particle_that_crosses_a_wall_is_reflected_and_counted() {
     let (mut cfg, lattice) = channel(reduced_2d([9.0, 9.0]), 4, [0.0, 0.0], false);
     cfg.kt = 0.0;
     let w = cfg.walls.unwrap();
-    let mut ps = Vec::new();
-    for k in 0..lattice.sites() {
-        let s = lattice.site(k);
-        let y = s[1] as Real + 0.5;
-        if y < w.lo || y >= w.hi {
-            ps.push(Particle {
-                id: k as u32,
-                kind: 1,
-                pos: Vec3::new(s[0] as Real + 0.5, y, 0.0),
-                vel: Vec3::zeros(),
-            });
-        }
-    }
+    let mut ps = wall_particles(&lattice, &w);
     let speed = 80.0;
     ps.push(Particle {
         id: 10_000,

@@ -65,3 +65,25 @@ pub fn run_hash(dir: &Path, args: &[&str]) -> String {
     a.push("--print-hash");
     hash_of(&ok(dir, &a))
 }
+
+/// The data lines of section `title` of a LAMMPS data file (`data.lmp`), up to
+/// the blank line that ends it.
+pub fn section<'a>(text: &'a str, title: &str) -> Vec<&'a str> {
+    let mut out = Vec::new();
+    let mut inside = false;
+    for line in text.lines() {
+        let t = line.trim();
+        if !inside {
+            inside = t == title || t.starts_with(&format!("{title} #"));
+            continue;
+        }
+        if t.is_empty() {
+            if out.is_empty() {
+                continue;
+            }
+            break;
+        }
+        out.push(t);
+    }
+    out
+}
