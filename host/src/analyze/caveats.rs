@@ -98,9 +98,37 @@ pub fn seeds(name: &str, beads: u32, runs: &[(u64, Est)]) -> Option<String> {
     ))
 }
 
+/// Measured and imposed shear rates disagree above this fraction.
+pub const SHEAR_RATE_TOLERANCE: f64 = 0.05;
+
+/// A warning for a Lees-Edwards trace: why it has no `shear_viscosity`, or that
+/// its measured shear rate is off the imposed one (the flow is not yet steady,
+/// or not linear).
+pub fn shear(t: &TraceResult) -> Option<String> {
+    if let Some(why) = &t.shear_missing {
+        return Some(format!(
+            "trace {}: a Lees-Edwards scene but no shear_viscosity: {why}",
+            t.path
+        ));
+    }
+    let s = t.shear_viscosity.as_ref()?;
+    let off = s.gamma_dot_measured.value / s.gamma_dot_imposed - 1.0;
+    if off.abs() <= SHEAR_RATE_TOLERANCE && s.nonlinearity <= SHEAR_RATE_TOLERANCE {
+        return None;
+    }
+    Some(format!(
+        "trace {}: the measured shear rate {} is {:+.1}% off the imposed {:.4e} and the profile deviates from a line by {:.1}% of gamma_dot Ly/2: the flow is not steady and linear (skip more of the start-up); eta is tau_xy over the measured rate",
+        t.path,
+        show_e(&s.gamma_dot_measured),
+        100.0 * off,
+        s.gamma_dot_imposed,
+        100.0 * s.nonlinearity
+    ))
+}
+
 /// Every warning of a report.
 pub fn warnings(traces: &[TraceResult], groups: &[Group], scaling: &Scaling) -> Vec<String> {
-    let mut w = Vec::new();
+    let mut w: Vec<String> = traces.iter().filter_map(shear).collect();
     w.extend(exponent("nu(Rg)", scaling.nu_rg));
     w.extend(exponent("nu(Re)", scaling.nu_re));
     for g in groups {

@@ -5,12 +5,14 @@
 pub mod chain;
 pub mod flow;
 pub mod group;
+pub mod shear;
 pub mod solvent;
 pub mod temperature;
 
 pub use chain::{BOND_BIN, BondResult, ChainResult, RouseMode};
 pub use flow::{Balance, FlowResult};
 pub use group::{Group, Scaling, combine, groups, scaling};
+pub use shear::ShearResult;
 pub use solvent::SolventResult;
 pub use temperature::TemperatureResult;
 
@@ -61,6 +63,13 @@ pub struct TraceResult {
     pub temperature: Option<TemperatureResult>,
     /// Diffusion of the solvent tracers, when the trace has them.
     pub solvent: Option<SolventResult>,
+    /// Shear viscosity and normal-stress differences, for a Lees-Edwards scene
+    /// whose profiles have stresses (the key is absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shear_viscosity: Option<ShearResult>,
+    /// Why a Lees-Edwards trace has no `shear_viscosity` (a warning of the report).
+    #[serde(skip)]
+    pub shear_missing: Option<String>,
 }
 
 /// Column `c` of each row, for `c < n` (rows too short for a column are
@@ -98,6 +107,13 @@ pub fn measure(t: &TraceData, s: &Settings) -> TraceResult {
             Some(flow::flow(t, prof, g as f64))
         }
         _ => None,
+    };
+    let (shear_viscosity, shear_missing) = match cfg.shear {
+        Some(le) => match shear::shear(t, prof, le.gamma_dot as f64) {
+            Ok(r) => (Some(r), None),
+            Err(why) => (None, Some(why)),
+        },
+        None => (None, None),
     };
     let temps: Vec<&Vec<f64>> = obs
         .iter()
@@ -139,5 +155,7 @@ pub fn measure(t: &TraceData, s: &Settings) -> TraceResult {
         summation_density,
         temperature,
         solvent: solvent::solvent(t, obs, dt_obs),
+        shear_viscosity,
+        shear_missing,
     }
 }

@@ -3,7 +3,7 @@
 use super::super::Report;
 use super::super::estimate::Est;
 use super::super::estimate::Rheo;
-use super::super::measure::{FlowResult, TemperatureResult, TraceResult};
+use super::super::measure::{FlowResult, ShearResult, TemperatureResult, TraceResult};
 use super::{e, oe, ratio};
 use std::fmt::Write as _;
 
@@ -86,6 +86,9 @@ pub fn summary(r: &Report) -> String {
         }
         if let Some(f) = &t.flow {
             flow_summary(&mut s, f);
+        }
+        if let Some(v) = &t.shear_viscosity {
+            shear_summary(&mut s, v);
         }
         if let Some(v) = &t.solvent {
             let _ = writeln!(
@@ -252,4 +255,25 @@ fn flow_summary(s: &mut String, f: &FlowResult) {
             .collect();
         let _ = writeln!(s, "  bead-density peaks (density / mean): {}", p.join(", "));
     }
+}
+
+/// The Lees-Edwards shear: rates, viscosity and normal-stress differences.
+fn shear_summary(s: &mut String, v: &ShearResult) {
+    let _ = writeln!(
+        s,
+        "  shear: gamma_dot imposed {:.4e}, measured {} (v_x(y) fit over {} slabs, {} profiles; off a line by {:.2}% of gamma_dot Ly/2)",
+        v.gamma_dot_imposed,
+        e(&v.gamma_dot_measured),
+        v.slabs,
+        v.profiles,
+        100.0 * v.nonlinearity
+    );
+    let _ = writeln!(
+        s,
+        "  shear viscosity eta = <tau_xy> / measured gamma_dot = {}; <tau_xy> = {}, N1 = {}, N2 = {}",
+        e(&v.eta),
+        e(&v.tau_xy),
+        e(&v.n1),
+        v.n2.as_ref().map_or("n/a in 2D".to_string(), e)
+    );
 }

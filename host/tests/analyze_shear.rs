@@ -1,0 +1,155 @@
+//! `sdpd analyze` on Lees-Edwards traces: the steady shear viscosity of the
+//! kT = 0 solvent against the lattice's effective viscosity, its normal-stress
+//! differences near zero, and no `shear_viscosity` without stresses or shear.
+
+mod common;
+use common::*;
+use serde_json::Value;
+use std::path::Path;
+
+/// `shear-solvent` in a 12 x 12 box (x at 4 supports) from rest, lattice
+/// unjittered, an observation every 4 steps: the slowest mode decays in
+/// `Ly^2 / (4 pi^2 nu) = 0.73` time units (49 steps), so the second half of
+/// 800 steps is steady.
+const SHEAR: &[&str] = &[
+    "run",
+    "shear-solvent",
+    "--set",
+    "box.n=[12,12,1]",
+    "--set",
+    "box.jitter=0",
+    "--set",
+    "output.profile_slabs=6",
+    "--observe-every",
+    "4",
+    "--frames-every",
+    "0",
+    "-q",
+];
+
+/// Run [`SHEAR`] for `steps` into `out`, with the extra arguments `more`.
+fn shear_run(dir: &Path, steps: &str, out: &str, more: &[&str]) {
+    let mut run = SHEAR.to_vec();
+    run.extend(["--steps", steps, "--out", out]);
+    run.extend(more);
+    ok(dir, &run);
+}
+
+fn json(dir: &Path, args: &[&str]) -> Value {
+    let out = ok(dir, args);
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("not JSON ({e}):\n{out}"))
+}
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+/// The effective viscosity of the preset's lattice at kT = 0.
+fn eta_lattice() -> f64 {
+    let s = sdpd::preset::find("shear-solvent").expect("the preset");
+    sdpd::analytic::lattice_viscosity(&s.config) as f64
+}
+
+/// eta within 2% of the lattice viscosity (a wrong factor or sign fails), the
+/// measured rate within 0.5% of the imposed, `N1` below 5% of `tau_xy` (its
+/// value is 1.5% of it: the sliding rows' structure, not a fluid property),
+/// `N2` absent in 2D; every error block-averaged or propagated.
+#[test]
+fn steady_solvent_shear_has_the_lattice_viscosity_and_no_normal_stresses() {
+    let d = scratch();
+    shear_run(d.path(), "800", "s.mcap", &["--set", "output.stress=true"]);
+    let r = json(d.path(), &["analyze", "s.mcap", "--json", "--skip", "0.5"]);
+    let s = &r["traces"][0]["shear_viscosity"];
+    let gd = f(&s["gamma_dot_imposed"]);
+    assert_eq!(gd, 0.02);
+    let gm = &s["gamma_dot_measured"];
+    assert!((f(&gm["value"]) / gd - 1.0).abs() < 0.005, "{gm}");
+    assert_eq!(gm["method"], "block averaging, 10 blocks");
+    let eta = &s["eta"];
+    let want = eta_lattice();
+    println!("eta {eta} vs lattice {want}; N1 {}", s["n1"]);
+    assert!(
+        (f(&eta["value"]) / want - 1.0).abs() < 0.02,
+        "{eta} vs {want}"
+    );
+    assert!(
+        f(&eta["err"]) > 0.0 && f(&eta["err"]) < 0.01 * want,
+        "{eta}"
+    );
+    assert_eq!(eta["method"], "propagated");
+    let tau = &s["tau_xy"];
+    assert!((f(&tau["value"]) / (f(&eta["value"]) * f(&gm["value"])) - 1.0).abs() < 1e-12);
+    assert_eq!(tau["method"], "block averaging, 10 blocks");
+    let n1 = &s["n1"];
+    assert!(
+        f(&n1["value"]).abs() < 0.05 * f(&tau["value"]),
+        "{n1} vs {tau}"
+    );
+    assert!(f(&n1["err"]) > 0.0, "{n1}");
+    assert!(s["n2"].is_null(), "2D: {}", s["n2"]);
+    assert!(
+        r["warnings"].as_array().unwrap().is_empty(),
+        "{}",
+        r["warnings"]
+    );
+    let text = ok(d.path(), &["analyze", "s.mcap", "--skip", "0.5"]);
+    assert!(
+        text.contains("shear viscosity eta = <tau_xy> / measured gamma_dot = 4.9"),
+        "{text}"
+    );
+}
+
+#[test]
+fn a_sheared_trace_without_stresses_says_why_it_has_no_viscosity() {
+    let d = scratch();
+    shear_run(d.path(), "40", "n.mcap", &[]);
+    let r = json(d.path(), &["analyze", "n.mcap", "--json"]);
+    assert!(
+        r["traces"][0].get("shear_viscosity").is_none(),
+        "{}",
+        r["traces"][0]
+    );
+    let w = r["warnings"].as_array().unwrap();
+    assert!(
+        w.iter().any(|w| w
+            .as_str()
+            .is_some_and(|w| w.contains("no shear_viscosity") && w.contains("output.stress=true"))),
+        "{w:?}"
+    );
+    let text = ok(d.path(), &["analyze", "n.mcap"]);
+    assert!(
+        text.contains("warning: trace n.mcap: a Lees-Edwards scene but no shear_viscosity"),
+        "{text}"
+    );
+}
+
+#[test]
+fn a_trace_without_shear_has_no_viscosity_key() {
+    let d = scratch();
+    ok(
+        d.path(),
+        &[
+            "run",
+            "couette-walls",
+            "--steps",
+            "40",
+            "--set",
+            "output.stress=true",
+            "--observe-every",
+            "4",
+            "--frames-every",
+            "0",
+            "--out",
+            "c.mcap",
+            "-q",
+        ],
+    );
+    let r = json(d.path(), &["analyze", "c.mcap", "--json"]);
+    let t = &r["traces"][0];
+    assert!(t.get("shear_viscosity").is_none(), "{t}");
+    assert!(
+        !r["warnings"].to_string().contains("shear"),
+        "{}",
+        r["warnings"]
+    );
+}
