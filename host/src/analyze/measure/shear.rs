@@ -85,7 +85,10 @@ fn nonlinearity(prof: &[&Prof], ly: f64) -> f64 {
     let ss: f64 = y
         .iter()
         .zip(&vx)
-        .map(|(yy, v)| (v - a - b * yy).powi(2))
+        .map(|(yy, v)| {
+            let r = v - a - b * yy;
+            r * r
+        })
         .sum();
     (ss / y.len() as f64).sqrt() / (b.abs() * ly / 2.0)
 }
@@ -101,7 +104,8 @@ fn ratio(a: &Est, b: &Est) -> Est {
         }
     };
     let err = if a.err.is_finite() {
-        v.abs() * (rel(a).powi(2) + rel(b).powi(2)).sqrt()
+        let (ra, rb) = (rel(a), rel(b));
+        v.abs() * (ra * ra + rb * rb).sqrt()
     } else {
         f64::NAN
     };
