@@ -76,9 +76,11 @@ fn steady_solvent_shear_has_the_lattice_viscosity_and_no_normal_stresses() {
         f(&eta["err"]) > 0.0 && f(&eta["err"]) < 0.01 * want,
         "{eta}"
     );
-    assert_eq!(eta["method"], "propagated");
+    // eta is tau_xy over the imposed rate, with tau_xy's block error.
     let tau = &s["tau_xy"];
-    assert!((f(&tau["value"]) / (f(&eta["value"]) * f(&gm["value"])) - 1.0).abs() < 1e-12);
+    let gi = f(&s["gamma_dot_imposed"]);
+    assert!((f(&tau["value"]) / (f(&eta["value"]) * gi) - 1.0).abs() < 1e-12);
+    assert_eq!(eta["method"], tau["method"]);
     assert_eq!(tau["method"], "block averaging, 10 blocks");
     let n1 = &s["n1"];
     assert!(

@@ -8,7 +8,7 @@
 //! sigma_yy`, `N2 = sigma_yy - sigma_zz`.
 
 use super::super::data::{Prof, TraceData};
-use super::super::estimate::{self as est, BLOCKS, Est, Method};
+use super::super::estimate::{self as est, BLOCKS, Est};
 use serde::Serialize;
 
 /// Shear viscosity and normal-stress differences of a Lees-Edwards trace.
@@ -23,7 +23,9 @@ pub struct ShearResult {
     /// Root-mean-square deviation of the time-averaged `v_x(y)` from its fit,
     /// over `|gamma_dot_measured| Ly / 2` (0 for a linear profile).
     pub nonlinearity: f64,
-    /// `tau_xy / gamma_dot_measured`, its error propagated from those of both.
+    /// `tau_xy / gamma_dot_imposed`: under Lees-Edwards the box-averaged velocity
+    /// gradient is the imposed rate at every instant, while a straight-line fit to
+    /// a profile still curved by the start-up is not; the error is `tau_xy`'s.
     pub eta: Est,
     /// The mean of `tau_xy` over the slabs (the volume average), block-averaged
     /// over time.
@@ -93,25 +95,6 @@ fn nonlinearity(prof: &[&Prof], ly: f64) -> f64 {
     (ss / y.len() as f64).sqrt() / (b.abs() * ly / 2.0)
 }
 
-/// `a / b` with the error propagated from both (relative errors in quadrature).
-fn ratio(a: &Est, b: &Est) -> Est {
-    let v = a.value / b.value;
-    let rel = |x: &Est| {
-        if x.err.is_finite() {
-            x.err / x.value
-        } else {
-            0.0
-        }
-    };
-    let err = if a.err.is_finite() {
-        let (ra, rb) = (rel(a), rel(b));
-        v.abs() * (ra * ra + rb * rb).sqrt()
-    } else {
-        f64::NAN
-    };
-    Est::new(v, err, Method::Propagated)
-}
-
 /// The shear measurements of the profiles `prof` (the skip already dropped)
 /// under the imposed `gamma_dot`: `Err` with the reason when the profiles
 /// cannot give them (no stress columns, too few profiles or slabs).
@@ -147,26 +130,15 @@ pub(super) fn shear(t: &TraceData, prof: &[&Prof], gamma_dot: f64) -> Result<She
         gamma_dot_imposed: gamma_dot,
         gamma_dot_measured,
         nonlinearity: nonlinearity(prof, ly),
-        eta: ratio(&tau_xy, &gamma_dot_measured),
+        eta: Est::new(
+            tau_xy.value / gamma_dot,
+            tau_xy.err / gamma_dot.abs(),
+            tau_xy.method,
+        ),
         tau_xy,
         n1: est::block_average(&n1, BLOCKS),
         n2: (t.spec.config.dim == 3).then(|| est::block_average(&n2, BLOCKS)),
         slabs,
         profiles: prof.len(),
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_ratio_propagates_relative_errors_in_quadrature() {
-        let a = Est::new(0.1, 0.003, Method::Blocks(10));
-        let b = Est::new(0.02, 0.0008, Method::Blocks(10));
-        let r = ratio(&a, &b);
-        assert!((r.value - 5.0).abs() < 1e-12);
-        assert!((r.err - 5.0 * 0.05).abs() < 1e-12, "{r:?}");
-        assert_eq!(r.method, Method::Propagated);
-    }
 }
