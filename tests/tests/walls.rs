@@ -302,7 +302,7 @@ fn thermal_channel(
     extrapolate: bool,
     repulsion: Real,
     samples: usize,
-) -> ([(f64, f64); 2], u64, Sim<'static>) {
+) -> ([(f64, f64); 2], (f64, f64), u64, Sim<'static>) {
     let (mut cfg, lattice) = channel(reduced_2d([9.0, 9.0]), h, u, extrapolate);
     if let Some(w) = &mut cfg.walls {
         w.repulsion = repulsion;
@@ -312,8 +312,11 @@ fn thermal_channel(
     sim.run(1000).expect("stable");
     let before = sim.wall_reflections();
     let mut t = [Vec::new(), Vec::new()];
+    let mut peculiar_y = Vec::new();
+    let mut flow = vec![observe::FlowSlab::default(); h as usize];
     for _ in 0..samples {
         sim.run(10).expect("stable");
+        peculiar_y.push(observe::peculiar_temperature(&sim, 1, &mut flow)[1] as f64);
         let mut sum = [0.0f64; 2];
         let mut count = 0;
         for (i, (x, v)) in sim.positions().iter().zip(sim.velocities()).enumerate() {
@@ -331,7 +334,8 @@ fn thermal_channel(
         }
     }
     let temps = [0, 1].map(|a| sdpd_tests::block_mean(&t[a], 10));
-    (temps, sim.wall_reflections() - before, sim)
+    let peculiar = sdpd_tests::block_mean(&peculiar_y, 10);
+    (temps, peculiar, sim.wall_reflections() - before, sim)
 }
 
 #[test]
@@ -345,7 +349,7 @@ fn fluid_next_to_walls_keeps_the_set_temperature_per_axis() {
         ([-0.1, 0.1], false),
         ([-0.1, 0.1], true),
     ] {
-        let (temps, used, sim) = thermal_channel(h, u, extrapolate, REPULSION, 200);
+        let (temps, peculiar, used, sim) = thermal_channel(h, u, extrapolate, REPULSION, 200);
         for (a, (m, e)) in temps.into_iter().enumerate() {
             println!(
                 "walls moving at {u:?}: T_{} = {m:.4} +- {e:.4}",
@@ -355,11 +359,10 @@ fn fluid_next_to_walls_keeps_the_set_temperature_per_axis() {
         }
         assert_eq!(used, 0, "the safety net was used {used} times");
         // The observables leave the walls out: their kind has no temperature, and
-        // the fluid's peculiar T_y is near kT in a single sample.
+        // the fluid's peculiar T_y (sdpd::observe, one slab a row) is kT.
         assert_eq!(observe::kind_temperatures(&sim)[1], 0.0);
-        let mut flow = vec![observe::FlowSlab::default(); 12];
-        let tp = observe::peculiar_temperature(&sim, 1, &mut flow);
-        assert!((tp[1] - 1.0).abs() < 0.25, "peculiar T_y {}", tp[1]);
+        let (m, e) = peculiar;
+        assert!((m - 1.0).abs() < 0.03 + 4.0 * e, "peculiar T_y {m} +- {e}");
     }
 }
 
@@ -372,7 +375,7 @@ fn without_the_repulsion_thermal_particles_slip_through_the_wall() {
     // in 2D, 1.8e-4 in 3D; with the repulsion of 20 kT/dx none in 30,000 steps (2D)
     // and 6000 (3D). Neither changes the temperature.
     let h = 12;
-    let (temps, used, _) = thermal_channel(h, [-0.1, 0.1], false, 0.0, 300);
+    let (temps, _, used, _) = thermal_channel(h, [-0.1, 0.1], false, 0.0, 300);
     let rate = used as f64 / (3000.0 * (9 * h) as f64);
     println!("without repulsion: {used} reflections ({rate:.1e} per particle and step)");
     assert!(used > 0 && rate < 5e-4, "{used} reflections");
@@ -430,7 +433,7 @@ fn the_repulsion_pushes_along_the_normal_within_half_a_spacing() {
         };
         assert_eq!(df.x, 0.0);
         assert!(
-            (df.y - want).abs() <= 1e-12 * a,
+            (df.y - want).abs() <= 16.0 * Real::EPSILON * a,
             "at y = {}: {} against {want}",
             pos[i].y,
             df.y
