@@ -46,7 +46,9 @@ def sdpd_profiles(path):
             if channel.topic == "/profiles":
                 blocks.append((doc["step"], doc["y"], com_frame(doc["vx"], doc["count"])))
             else:
-                dens.append((doc["step"], doc["density"]["mean"]))
+                # The SPH summation density (`density` in traces before the rename).
+                d = doc.get("summation_density", doc.get("density"))
+                dens.append((doc["step"], d["mean"]))
     return blocks, dens
 
 
