@@ -5,6 +5,7 @@
 # (tests/ci/docs_commands.py says how each command is adapted). Then the README's
 # caption of the browser demo's screenshot: its state hash must be the one the CLI
 # prints for that preset and step (the Chromium test checks that the page shows it).
+# Then docs/tradeoffs.md's table of each scene's time step against `sdpd check`.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$(pwd)
@@ -17,6 +18,9 @@ echo "-- every documented command and --set key"
 start=$(date +%s)
 python3 -u tests/ci/docs_commands.py "$sdpd" README.md docs/*.md
 echo "   took $(( $(date +%s) - start )) s"
+
+echo "-- docs/tradeoffs.md's time step of each scene against sdpd check"
+python3 tests/ci/docs_dt_table.py "$sdpd"
 
 echo "-- the README's screenshot caption against the CLI"
 caption=$(grep -oE 'step [0-9]+ of [a-z0-9-]+, state hash 0x[0-9a-f]{16}' README.md || true)
