@@ -235,23 +235,6 @@ fn refuses_what_lammps_cannot_express() {
             "allowed one mass for every kind in use",
         ],
     );
-    refused(
-        "shear-solution",
-        &[],
-        &["shear.gamma_dot = 100.0", "allowed a scene without [shear]"],
-    );
-    refused(
-        "chain-3d",
-        &[
-            "particles.kinds=3",
-            "particles.masses=[1.0,1.0,1.0]",
-            "walls.kind=2",
-            "walls.lo=3.0",
-            "walls.hi=11.0",
-            "chains.count=0",
-        ],
-        &["walls.kind = 2", "allowed a scene without [walls]"],
-    );
     // (The scene itself is checked first: its chain would sit on wall sites.)
     refused(
         "chain-3d",

@@ -4,6 +4,7 @@
 //! profiles) and `README.txt`. docs/lammps.md has the mapping table; [`check`]
 //! refuses every scene whose model LAMMPS cannot express exactly.
 
+use super::lammps_flow as flow;
 use crate::error::{InputContext, Result};
 use crate::scenefile::{Source, Spec};
 use sdpd::kernel::KernelKind;
@@ -39,24 +40,7 @@ pub fn check(spec: &Spec, src: &Source, sim: &Sim<'_>) -> Result<()> {
             ),
         ));
     }
-    if let Some(w) = c.walls {
-        return Err(src.bad(
-            "walls.kind",
-            format!(
-                "walls.kind = {}: {pre}: the export does not write walls yet (a frozen group under fix nve/noforce would hold the wall particles, but not this scene's summation density of the wall particles, its velocity extrapolation or its repulsion): allowed a scene without [walls]",
-                w.kind
-            ),
-        ));
-    }
-    if let Some(le) = c.shear {
-        return Err(src.bad(
-            "shear.gamma_dot",
-            format!(
-                "shear.gamma_dot = {}: {pre}: the export does not write Lees-Edwards shear yet (fix deform xy erate with remap v on a triclinic box): allowed a scene without [shear]",
-                num(le.gamma_dot)
-            ),
-        ));
-    }
+    super::lammps_flow::check(c, src)?;
     if c.kernel != KernelKind::Lucy {
         return Err(src.bad(
             "kernel.kind",
@@ -190,7 +174,7 @@ pub fn write(spec: &Spec, sim: &Sim<'_>, dir: &Path) -> Result<Vec<PathBuf>> {
         (SCENE, crate::render::to_toml(spec)),
         ("data.lmp", data_file(spec, sim)),
         ("in.lmp", input_file(spec, sim)),
-        ("README.txt", readme(spec, sim)),
+        ("README.txt", super::lammps_readme::readme(spec, sim)),
     ];
     let mut out = Vec::new();
     for (name, text) in files {
@@ -263,6 +247,9 @@ pub fn data_file(spec: &Spec, sim: &Sim<'_>) -> String {
     let _ = writeln!(s);
     for (a, name) in ["x", "y", "z"].iter().enumerate() {
         let _ = writeln!(s, "0.0 {} {name}lo {name}hi", num(c.box_len[a]));
+    }
+    if let Some(t) = flow::tilt_line(c) {
+        let _ = writeln!(s, "{t}");
     }
     let _ = writeln!(s, "\nMasses\n");
     for k in 0..c.kinds as usize {
@@ -373,6 +360,7 @@ pub fn input_file(spec: &Spec, sim: &Sim<'_>) -> String {
     l("atom_style      hybrid sph bond");
     l("newton          on   # the pair noise is drawn once per pair only with newton on");
     l("read_data       data.lmp");
+    flow::after_read(c, &mut l);
     l("");
     l(&format!("neighbor        {} bin", num(skin)));
     l("neigh_modify    every 1 delay 0 check yes");
@@ -431,7 +419,8 @@ pub fn input_file(spec: &Spec, sim: &Sim<'_>) -> String {
         BodyForce::Constant(g) => {
             l("# constant body force m g on every particle");
             l(&format!(
-                "fix             sdpd_body all addforce {} {} {}",
+                "fix             sdpd_body {} addforce {} {} {}",
+                flow::movers(c),
                 num(g.x * m),
                 num(g.y * m),
                 num(g.z * m)
@@ -455,13 +444,19 @@ pub fn input_file(spec: &Spec, sim: &Sim<'_>) -> String {
                 num(g * m),
                 num(half)
             ));
-            l("fix             sdpd_body all addforce v_sdpd_fx 0.0 0.0");
+            l(&format!(
+                "fix             sdpd_body {} addforce v_sdpd_fx 0.0 0.0",
+                flow::movers(c)
+            ));
             l("");
         }
     }
+    flow::walls(c, &mut l);
     l("# velocity Verlet with the forces at v + dt a (fix sph also integrates drho/dt)");
     l("fix             sdpd_integrate all sph");
+    flow::freeze(c, &mut l);
     l(&format!("timestep        {}", num(c.dt)));
+    flow::shear(c, &mut l);
     l("");
     l(&format!(
         "# profiles along y: {slabs} slabs of width {} (the scene's output.profile_slabs), one block",
@@ -471,10 +466,7 @@ pub fn input_file(spec: &Spec, sim: &Sim<'_>) -> String {
         "# of instantaneous slab averages every ${every} steps: Coord1 (slab centre), Ncount, vx (mean),",
     );
     l("# density/number (particles per volume), c_sdpd_rho (mean SPH mass density)");
-    l(&format!(
-        "compute         sdpd_slab all chunk/atom bin/1d y 0.0 {} units box",
-        num(w)
-    ));
+    l(&flow::slabs(c, slabs));
     l("compute         sdpd_rho all property/atom rho");
     l(&format!(
         "fix             sdpd_profiles all ave/chunk 1 1 ${{every}} sdpd_slab vx density/number c_sdpd_rho file {PROFILES}"
@@ -519,77 +511,4 @@ fn outputs(l: &mut impl FnMut(&str)) {
         "fix             sdpd_thermo all ave/time ${{every}} 1 ${{every}} v_sdpd_tx v_sdpd_ty v_sdpd_tz c_sdpd_ke v_sdpd_px v_sdpd_py v_sdpd_pz file {THERMO} format \" %.17g\""
     ));
     l("");
-}
-
-/// The README of the exported folder.
-pub fn readme(spec: &Spec, sim: &Sim<'_>) -> String {
-    let c = &spec.config;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "Scene {} exported for LAMMPS by sdpd {} ({} particles, {} bonds, units {}).\n",
-        spec.name,
-        crate::VERSION,
-        sim.len(),
-        sim.bonds().len(),
-        spec.units.name()
-    );
-    s.push_str(
-        "Files
-  data.lmp     atoms (atom style hybrid sph bond: id type x y z rho esph cv molecule),
-               masses, velocities and bonds of the state sdpd starts from; rho is
-               sdpd's summation density m d_i (Lucy kernel, self term included)
-  scene.toml   the resolved scene, for `sdpd import lammps`
-  in.lmp       the input script
-  profiles.txt written by the run: LAMMPS fix ave/chunk blocks, one per sample
-               (`step chunks total`, then `chunk y count vx density rho` per slab)
-  dump.lammpstrj  written by the run: every atom (id mol type xu yu zu vx vy vz)
-               every ${dump} steps
-  thermo.txt   written by the run: step T_x T_y T_z KE P_x P_y P_z every ${every} steps
-
-Back to sdpd: `sdpd import lammps DIR -o TRACE.mcap` (after the run) writes the
-trace `sdpd run` would, from the dump; `sdpd analyze TRACE.mcap` then reads it.
-
-Run (LAMMPS with DPD-SMOOTH, SPH and MOLECULE; in a Python venv,
-`pip install lammps==2025.7.22.4.0 mpich==5.0.2` provides lmp and mpirun, and lmp
-then needs the venv's lib folder on LD_LIBRARY_PATH for libmpi.so.12):
-
-  mpirun -np N lmp -in in.lmp
-  mpirun -np N lmp -in in.lmp -var steps 100000 -var density cont -var seed 7
-
-On a cluster, run the same line from a batch job (e.g. `srun lmp -in in.lmp` under
-Slurm); LAMMPS decomposes the box over the ranks. Use OMP_NUM_THREADS=1 per rank.
-
-Variables: steps (the scene's steps), density (cont: continuity equation from the
-exported densities, the default; sum: sph/rhosum, which sums with LAMMPS's quadric
-kernel, not Lucy), seed (LAMMPS's random stream), every (steps between profile
-blocks and thermo rows), dump (steps between dump frames).
-
-What differs from `sdpd run` (docs/lammps.md has the full table):
-",
-    );
-    let _ = writeln!(
-        s,
-        "  - density: LAMMPS integrates drho/dt = sum_j m_j v_ij . grad W_ij (the exact time
-    derivative of the summation density) from sdpd's densities at t = 0; sdpd sums
-    every step. The two drift apart by the time-integration error."
-    );
-    let _ = writeln!(
-        s,
-        "  - integrator: fix sph evaluates the forces at v + dt a (Groot-Warren lambda = 1);
-    this scene has time.lambda = {}.",
-        num(c.lambda)
-    );
-    let _ = writeln!(
-        s,
-        "  - noise: the same Espanol-Revenga law from LAMMPS's own random numbers (per rank),
-    so trajectories agree in statistics, not particle by particle."
-    );
-    if !sim.bonds().is_empty() {
-        let _ = writeln!(
-            s,
-            "  - FENE: LAMMPS caps the force above sqrt(0.9) R0 with a warning; sdpd stops at R0."
-        );
-    }
-    s
 }

@@ -8,6 +8,8 @@
 pub mod dump;
 pub mod import;
 pub mod lammps;
+mod lammps_flow;
+mod lammps_readme;
 pub mod profiles;
 
 use crate::app::{self, Overrides};
