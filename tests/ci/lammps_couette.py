@@ -1,0 +1,107 @@
+"""Compare a walled Couette flow of sdpd and of LAMMPS on one exported scene (kT ~ 0).
+
+    python lammps_couette.py SCENE.toml SDPD.mcap LABEL=profiles.txt [LABEL=profiles.txt ...]
+
+The bottom wall rests, the top one moves at u_hi; both codes start from rest. Over the
+last quarter of the run (more than 7 decay times H^2/(pi^2 nu) of the slowest mode):
+
+- per fluid slab (centre between walls.lo and walls.hi), the time-averaged v_x of LAMMPS
+  against sdpd's within 0.5% of u_hi: at kT ~ 0 both runs are deterministic and
+  integrate alike (time.lambda = 1); what differs is the density (LAMMPS's continuity
+  equation for fluid and wall particles, sdpd's summation, 0.1% apart), which moves the
+  profile by about that fraction (docs/lammps.md);
+- the slope of a least-squares line through the fluid slabs, LAMMPS against sdpd, within
+  0.5%; it sets the effective gap u_hi/slope, whose excess over walls.hi - walls.lo is
+  twice the slip length (docs/model.md 6.5: about 0.6 dx without the velocity
+  extrapolation). Yardstick: each code's slip between 0.3 and 0.9 dx.
+"""
+
+import json
+import sys
+
+from mcap.reader import make_reader
+
+try:
+    import tomllib
+except ImportError:  # Python < 3.11
+    import tomli as tomllib
+
+
+def sdpd_profiles(path):
+    out = []
+    with open(path, "rb") as f:
+        for _, _, message in make_reader(f).iter_messages(topics=["/profiles"]):
+            doc = json.loads(message.data)
+            out.append((doc["step"], doc["y"], doc["vx"]))
+    return out
+
+
+def lammps_profiles(path):
+    out, cols = [], None
+    lines = iter(open(path).read().splitlines())
+    for line in lines:
+        t = line.strip()
+        if not t:
+            continue
+        if t.startswith("#"):
+            w = t[1:].split()
+            if w and w[0] == "Chunk":
+                cols = w
+            continue
+        step, n, _ = (int(x) for x in t.split())
+        ys, vs = [], []
+        for _ in range(n):
+            f = next(lines).split()
+            ys.append(float(f[cols.index("Coord1")]))
+            vs.append(float(f[cols.index("vx")]))
+        out.append((step, ys, vs))
+    return out
+
+
+def fluid_mean(blocks, start, lo, hi):
+    use = [b for b in blocks if b[0] >= start]
+    ys = use[0][1]
+    keep = [k for k, y in enumerate(ys) if lo < y < hi]
+    return [ys[k] for k in keep], [sum(b[2][k] for b in use) / len(use) for k in keep], len(use)
+
+
+def slope(x, y):
+    mx, my = sum(x) / len(x), sum(y) / len(y)
+    return sum((a - mx) * (b - my) for a, b in zip(x, y)) / sum((a - mx) ** 2 for a in x)
+
+
+def main():
+    scene = tomllib.load(open(sys.argv[1], "rb"))
+    runs = [a.split("=", 1) for a in sys.argv[3:]]
+    w = scene["walls"]
+    lo, hi, du = w["lo"], w["hi"], w["u_hi"] - w["u_lo"]
+    dx = scene["box"]["dx"]
+    start = scene["steps"] * 3 // 4
+    ys, s_v, n = fluid_mean(sdpd_profiles(sys.argv[2]), start, lo, hi)
+    s_slope = slope(ys, s_v)
+    s_slip = (du / s_slope - (hi - lo)) / 2 / dx
+    print(f"   window: steps >= {start} ({n} sdpd profiles), {len(ys)} fluid slabs; wall speed {du}")
+    print(f"   sdpd  : slope = {s_slope:.6f}, effective gap = {du / s_slope:.4f}, slip = {s_slip:.4f} dx")
+    ok = 0.3 <= s_slip <= 0.9
+    for label, path in runs:
+        ly, l_v, _ = fluid_mean(lammps_profiles(path), start, lo, hi)
+        if [round(y, 6) for y in ly] != [round(y, 6) for y in ys]:
+            print(f"   FAIL: {label}'s slabs {ly} are not sdpd's {ys}")
+            ok = False
+            continue
+        l_slope = slope(ys, l_v)
+        l_slip = (du / l_slope - (hi - lo)) / 2 / dx
+        worst = max(abs(a - b) for a, b in zip(l_v, s_v)) / abs(du)
+        print(f"   {label}: slope = {l_slope:.6f} ({l_slope / s_slope:.5f} of sdpd's), slip = {l_slip:.4f} dx,"
+              f" worst slab |v_lammps - v_sdpd| = {worst:.2e} u_hi")
+        print("      y      sdpd       " + label)
+        for y, a, b in zip(ys, s_v, l_v):
+            print(f"   {y:6.2f} {a:9.6f} {b:9.6f}")
+        ok &= worst <= 0.005 and abs(l_slope / s_slope - 1) <= 0.005 and 0.3 <= l_slip <= 0.9
+    if not ok:
+        print("   FAIL: tolerances are in the docstring of tests/ci/lammps_couette.py")
+        sys.exit(1)
+    print("   Couette profiles agree")
+
+
+main()
