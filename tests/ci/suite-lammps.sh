@@ -12,7 +12,7 @@
 #  5. runs the same scene with `sdpd run` (trace with /profiles);
 #  6. compares the time-averaged velocity profiles (tests/ci/lammps_compare.py: the
 #     tolerance and the Newtonian yardstick are derived there and in docs/lammps.md);
-#  7. walls and Lees-Edwards shear against LAMMPS (tests/ci/suite-lammps-flow.sh).
+#  7. walls and Lees-Edwards shear against LAMMPS (tests/ci/lammps/flow.sh).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$(pwd)
@@ -77,5 +77,5 @@ echo "   took $(( $(date +%s) - start )) s"
 echo "-- time-averaged velocity profiles"
 "$py" tests/ci/lammps_compare.py "$scene" "$work/sdpd.mcap" "${runs[@]}"
 
-bash tests/ci/suite-lammps-flow.sh
+bash tests/ci/lammps/flow.sh
 echo "suite-lammps passed"

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Walls and Lees-Edwards shear, sdpd against LAMMPS (docs/lammps.md; called by
-# suite-lammps.sh, runs alone too). Both scenes at kT = 1e-30 (deterministic):
+# tests/ci/suite-lammps.sh, runs alone too; not named suite-* so that tests/run-all.sh
+# does not run it twice). Both scenes at kT = 1e-30 (deterministic):
 #  1. tests/ci/lammps/shear-small.toml: 12 x 12 x 9 solvent under Lees-Edwards shear
 #     from rest (triclinic box, fix deform remap v); tests/ci/lammps_shear.py compares
 #     the steady slope, the viscosity from the start-up's slowest mode, and LAMMPS's
@@ -11,7 +12,7 @@
 # each exported, run in LAMMPS on 1 rank and, where the venv has mpirun, on 2 ranks,
 # and natively with `sdpd run`. The tolerances are derived in the two scripts.
 set -euo pipefail
-cd "$(dirname "$0")/../.."
+cd "$(dirname "$0")/../../.."
 root=$(pwd)
 . tests/ci/lammps-venv.sh
 
@@ -65,4 +66,4 @@ echo "-- walled Couette flow: slab velocities and slip"
 args=()
 for r in 1 2; do [ -d "$work/couette-$r" ] && args+=("$r-rank=$work/couette-$r/profiles.txt"); done
 "$py" tests/ci/lammps_couette.py "$root/tests/ci/lammps/couette-small.toml" "$work/couette.mcap" "${args[@]}"
-echo "suite-lammps-flow passed"
+echo "walls and shear against LAMMPS passed"
