@@ -168,3 +168,15 @@ fn two_dimensional_wall_and_shear_presets_are_refused_for_dim() {
         assert!(stderr(&o).contains("dim = 2"), "{p}: {}", stderr(&o));
     }
 }
+
+#[test]
+fn a_sheared_run_is_not_imported() {
+    let dir = scratch();
+    export(dir.path(), "shear-solution", &[]);
+    let o = sdpd(dir.path(), &["import", "lammps", "lmp", "-o", "x.mcap"]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("shear.gamma_dot = 100.0"), "{err}");
+    assert!(err.contains("allowed a scene without [shear]"), "{err}");
+    assert!(!dir.path().join("x.mcap").exists());
+}

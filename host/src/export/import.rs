@@ -61,6 +61,15 @@ pub fn cmd_import(a: &ImportArgs) -> Result<()> {
         )));
     }
     let (spec, src, sizes) = crate::app::load(&scene.display().to_string(), &[])?;
+    if let Some(le) = spec.config.shear {
+        return Err(src.bad(
+            "shear.gamma_dot",
+            format!(
+                "shear.gamma_dot = {:?}: cannot import a sheared LAMMPS run: its dump has the tilted box of fix deform (bounds and tilt that change every step), which the import does not read: allowed a scene without [shear] (read profiles.txt and stress.txt of the run instead)",
+                le.gamma_dot as f64
+            ),
+        ));
+    }
     let mut store = HeapStore::new(sizes);
     let top = {
         let sim = setup::build(&spec, &src, &mut store)?;

@@ -92,7 +92,7 @@ What differs from `sdpd run` (docs/lammps.md has the full table):
             "  - shear: profiles.txt bins in reduced units (Coord1 = y/Ly, a triclinic box);
     stress.txt has LAMMPS's virial pxy = sum x f_y / V, which for this pair style's
     non-central friction is about eta gamma_dot / 6, not the shear stress
-    (sdpd's tau_xy = sum y f_x / V); sdpd import lammps does not read a sheared run."
+    (sdpd's tau_xy = sum y f_x / V); sdpd import lammps refuses a sheared run."
         );
     }
     s
