@@ -3,7 +3,8 @@
     python lammps_couette.py SCENE.toml SDPD.mcap LABEL=profiles.txt [LABEL=profiles.txt ...]
 
 The bottom wall rests, the top one moves at u_hi; both codes start from rest. Over the
-last quarter of the run (more than 7 decay times H^2/(pi^2 nu) of the slowest mode):
+last quarter of the run (from 6.4 decay times H_eff^2/(pi^2 nu) of the slowest mode,
+H_eff the gap with the slip):
 
 - per fluid slab (centre between walls.lo and walls.hi), the time-averaged v_x of LAMMPS
   against sdpd's within 0.5% of u_hi: at kT ~ 0 both runs are deterministic and
