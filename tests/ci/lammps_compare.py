@@ -24,6 +24,8 @@ import sys
 
 from mcap.reader import make_reader
 
+from lammps_chunks import read_chunks
+
 try:
     import tomllib
 except ImportError:  # Python < 3.11
@@ -53,27 +55,8 @@ def sdpd_profiles(path):
 
 
 def lammps_profiles(path):
-    blocks, cols = [], None
-    lines = iter(open(path).read().splitlines())
-    for line in lines:
-        t = line.strip()
-        if not t:
-            continue
-        if t.startswith("#"):
-            w = t[1:].split()
-            if w and w[0] == "Chunk":
-                cols = w
-            continue
-        step, n, _ = (int(x) for x in t.split())
-        ys, vs, cs, rs = [], [], [], []
-        for _ in range(n):
-            f = next(lines).split()
-            ys.append(float(f[cols.index("Coord1")]))
-            vs.append(float(f[cols.index("vx")]))
-            cs.append(float(f[cols.index("Ncount")]))
-            rs.append(float(f[cols.index("c_sdpd_rho")]))
-        blocks.append((step, ys, com_frame(vs, cs), rs))
-    return blocks
+    chunks = read_chunks(path, "Coord1", "vx", "Ncount", "c_sdpd_rho")
+    return [(s, c["Coord1"], com_frame(c["vx"], c["Ncount"]), c["c_sdpd_rho"]) for s, c in chunks]
 
 
 def average(series, nblocks=5):

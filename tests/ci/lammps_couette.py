@@ -22,6 +22,8 @@ import sys
 
 from mcap.reader import make_reader
 
+from lammps_chunks import read_chunks
+
 try:
     import tomllib
 except ImportError:  # Python < 3.11
@@ -38,25 +40,7 @@ def sdpd_profiles(path):
 
 
 def lammps_profiles(path):
-    out, cols = [], None
-    lines = iter(open(path).read().splitlines())
-    for line in lines:
-        t = line.strip()
-        if not t:
-            continue
-        if t.startswith("#"):
-            w = t[1:].split()
-            if w and w[0] == "Chunk":
-                cols = w
-            continue
-        step, n, _ = (int(x) for x in t.split())
-        ys, vs = [], []
-        for _ in range(n):
-            f = next(lines).split()
-            ys.append(float(f[cols.index("Coord1")]))
-            vs.append(float(f[cols.index("vx")]))
-        out.append((step, ys, vs))
-    return out
+    return [(s, c["Coord1"], c["vx"]) for s, c in read_chunks(path, "Coord1", "vx")]
 
 
 def fluid_mean(blocks, start, lo, hi):

@@ -20,19 +20,6 @@ sdpd="${CARGO_TARGET_DIR:-$root/target}/release/sdpd"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-# lammps DIR RANKS: run in.lmp in DIR on RANKS ranks.
-lammps() {
-  local dir=$1 ranks=$2 start
-  start=$(date +%s)
-  if [ "$ranks" = 1 ]; then
-    (cd "$dir" && "$lmp" -in in.lmp -nocite -screen none -log log.lammps)
-  else
-    (cd "$dir" && "$root/$venv/bin/mpirun" -np "$ranks" "$lmp" -in in.lmp -nocite -screen none -log log.lammps)
-  fi || { tail -n 20 "$dir/log.lammps" >&2; exit 1; }
-  grep -q "on $ranks procs" "$dir/log.lammps"
-  echo "   LAMMPS on $ranks rank(s): $(( $(date +%s) - start )) s"
-}
-
 for name in chain rpf; do
   scene="$root/tests/ci/lammps/$name-roundtrip.toml"
   echo "-- $name: sdpd export lammps $scene"
@@ -46,7 +33,7 @@ for name in chain rpf; do
   fi
   imported=()
   for r in "${ranks[@]}"; do
-    lammps "$work/$name-$r" "$r"
+    run_lammps "$work/$name-$r" "$r"
     "$sdpd" import lammps "$work/$name-$r" -o "$work/$name-$r.mcap"
     "$sdpd" inspect "$work/$name-$r.mcap" >/dev/null
     "$sdpd" analyze "$work/$name-$r.mcap" --json >"$work/$name-$r.json"

@@ -50,20 +50,12 @@ echo "-- sdpd export lammps $scene"
 cp -r "$work/serial" "$work/mpi2"
 
 echo "-- LAMMPS, 1 rank"
-start=$(date +%s)
-(cd "$work/serial" && "$lmp" -in in.lmp -nocite -screen none -log log.lammps) ||
-  { tail -n 20 "$work/serial/log.lammps" >&2; exit 1; }
-echo "   took $(( $(date +%s) - start )) s"
-if grep -q WARNING "$work/serial/log.lammps"; then grep WARNING "$work/serial/log.lammps" | sort | uniq -c; fi
+run_lammps "$work/serial" 1
 
 runs=("serial=$work/serial/profiles.txt")
 if [ "$have_mpirun" = 1 ]; then
   echo "-- LAMMPS, 2 MPI ranks"
-  start=$(date +%s)
-  (cd "$work/mpi2" && "$root/$venv/bin/mpirun" -np 2 "$lmp" -in in.lmp -nocite -screen none -log log.lammps) ||
-    { tail -n 20 "$work/mpi2/log.lammps" >&2; exit 1; }
-  echo "   took $(( $(date +%s) - start )) s"
-  grep -q "on 2 procs" "$work/mpi2/log.lammps"
+  run_lammps "$work/mpi2" 2
   runs+=("mpi2=$work/mpi2/profiles.txt")
 else
   echo "-- no mpirun in $venv: the 2-rank run is skipped"

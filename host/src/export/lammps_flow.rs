@@ -134,8 +134,9 @@ pub fn shear(c: &Config, l: &mut impl FnMut(&str)) {
     l(
         "# every ${every} steps: the virial part of the pressure tensor (all pair forces, friction and",
     );
-    l("# noise included; no kinetic part), pxx pyy pzz pxy pxz pyz, into stress.txt; the shear");
-    l("# stress is tau_xy = -pxy, as sdpd's sigma = -(K + W)/V without K");
+    l("# noise included; no kinetic part), pxx pyy pzz pxy pxz pyz, into stress.txt. pxy is");
+    l("# sum x f_y / V: with this style's non-central friction it is not the shear stress");
+    l("# (sdpd's tau_xy, sum y f_x / V); -pxy = eta gamma_dot / 6 (docs/lammps.md)");
     l("compute         sdpd_pw all pressure NULL virial");
     l(
         "fix             sdpd_stress all ave/time ${every} 1 ${every} c_sdpd_pw[1] c_sdpd_pw[2] c_sdpd_pw[3] c_sdpd_pw[4] c_sdpd_pw[5] c_sdpd_pw[6] file stress.txt format \" %.17g\"",

@@ -22,20 +22,6 @@ sdpd="${CARGO_TARGET_DIR:-$root/target}/release/sdpd"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-# lammps DIR RANKS STEPS: run in.lmp in DIR on RANKS ranks, one dump frame at the end.
-lammps() {
-  local dir=$1 ranks=$2 start
-  start=$(date +%s)
-  if [ "$ranks" = 1 ]; then
-    (cd "$dir" && "$lmp" -in in.lmp -var dump "$3" -nocite -screen none -log log.lammps)
-  else
-    (cd "$dir" && "$root/$venv/bin/mpirun" -np "$ranks" "$lmp" -in in.lmp -var dump "$3" -nocite -screen none -log log.lammps)
-  fi || { tail -n 20 "$dir/log.lammps" >&2; exit 1; }
-  grep -q "on $ranks procs" "$dir/log.lammps"
-  if grep -q WARNING "$dir/log.lammps"; then grep WARNING "$dir/log.lammps" | sort | uniq -c; fi
-  echo "   LAMMPS on $ranks rank(s): $(( $(date +%s) - start )) s"
-}
-
 for name in shear couette; do
   scene="$root/tests/ci/lammps/$name-small.toml"
   steps=$(sed -n 's/^steps = \([0-9]*\).*/\1/p' "$scene")
@@ -49,7 +35,7 @@ for name in shear couette; do
     echo "   no mpirun in $venv: the 2-rank run is skipped"
   fi
   for r in "${ranks[@]}"; do
-    lammps "$work/$name-$r" "$r" "$steps"
+    run_lammps "$work/$name-$r" "$r" -var dump "$steps"
   done
   start=$(date +%s)
   "$sdpd" run "$scene" --out "$work/$name.mcap" --quiet
