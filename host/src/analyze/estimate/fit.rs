@@ -70,10 +70,82 @@ pub fn power_law(x: &[f64], y: &[f64]) -> Option<Line> {
     linear_fit(&lx, &ly)
 }
 
+/// Weighted least squares `y = a + b x`, the points weighted by `1 / sy^2`,
+/// with the errors of `a` and `b` propagated from the points' standard errors
+/// `sy`: `var(b) = S / D`, `var(a) = Sxx / D`, `D = S Sxx - Sx^2` (sums of the
+/// weights, `w x`, `w x^2`) ([`Method::Propagated`]). When a point has no
+/// error (`sy` not finite or not positive), the ordinary least-squares line
+/// without errors ([`Method::None`]). `None` with fewer than two points or all
+/// `x` equal.
+pub fn weighted_fit(x: &[f64], y: &[f64], sy: &[f64]) -> Option<Line> {
+    let pts: Vec<(f64, f64, f64)> = x
+        .iter()
+        .zip(y)
+        .zip(sy)
+        .filter(|((a, b), _)| a.is_finite() && b.is_finite())
+        .map(|((&a, &b), &s)| (a, b, s))
+        .collect();
+    let n = pts.len();
+    if !pts.iter().all(|p| p.2.is_finite() && p.2 > 0.0) {
+        let (px, py): (Vec<f64>, Vec<f64>) = pts.iter().map(|p| (p.0, p.1)).unzip();
+        return linear_fit(&px, &py).map(|l| Line {
+            a: Est::bare(l.a.value),
+            b: Est::bare(l.b.value),
+            n: l.n,
+        });
+    }
+    if n < 2 {
+        return None;
+    }
+    let (mut s, mut sx, mut sxx, mut sy_, mut sxy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for &(px, py, e) in &pts {
+        let w = 1.0 / (e * e);
+        s += w;
+        sx += w * px;
+        sxx += w * px * px;
+        sy_ += w * py;
+        sxy += w * px * py;
+    }
+    let d = s * sxx - sx * sx;
+    if d <= 0.0 {
+        return None;
+    }
+    let b = (s * sxy - sx * sy_) / d;
+    let a = (sxx * sy_ - sx * sxy) / d;
+    Some(Line {
+        a: Est::new(a, (sxx / d).sqrt(), Method::Propagated),
+        b: Est::new(b, (s / d).sqrt(), Method::Propagated),
+        n,
+    })
+}
+
+/// Power law `y = c x^e` through estimates with errors: [`weighted_fit`] of
+/// `ln y` against `ln x`, `err(ln y) = err(y) / y`. An estimate whose error is
+/// no statistical error (see [`Method::statistical`]) counts as one without an
+/// error: the exponent then has none.
+pub fn weighted_power_law(x: &[f64], y: &[Est]) -> Option<Line> {
+    let mut lx = Vec::new();
+    let mut ly = Vec::new();
+    let mut sy = Vec::new();
+    for (a, e) in x.iter().zip(y) {
+        if *a > 0.0 && e.value > 0.0 {
+            lx.push(a.ln());
+            ly.push(e.value.ln());
+            sy.push(if e.method.statistical() {
+                e.err / e.value
+            } else {
+                f64::NAN
+            });
+        }
+    }
+    weighted_fit(&lx, &ly, &sy)
+}
+
 /// Flory exponent from the size of chains against their length: `R^2 ~ N^(2 nu)`,
-/// so `nu = slope / 2` of `ln R^2` against `ln N`.
-pub fn nu_from_size(n: &[f64], r2: &[f64]) -> Option<Est> {
-    power_law(n, r2).map(|l| l.b.scaled(0.5))
+/// so `nu = slope / 2` of `ln R^2` against `ln N` ([`weighted_power_law`]: the
+/// error propagated from those of `R^2`).
+pub fn nu_from_size(n: &[f64], r2: &[Est]) -> Option<Est> {
+    weighted_power_law(n, r2).map(|l| l.b.scaled(0.5))
 }
 
 /// Flory exponent from the structure factor: `S(k) ~ k^(-1/nu)` on
@@ -120,9 +192,13 @@ mod tests {
     #[test]
     fn power_law_and_nu_from_exact_scaling() {
         let n = [5.0, 10.0, 20.0, 40.0];
-        let r2: Vec<f64> = n.iter().map(|n: &f64| 0.4 * n.powf(2.0 * 0.588)).collect();
+        let r2: Vec<Est> = n
+            .iter()
+            .map(|n: &f64| Est::new(0.4 * n.powf(2.0 * 0.588), 0.01, Method::Blocks(10)))
+            .collect();
         let nu = nu_from_size(&n, &r2).unwrap();
         assert!((nu.value - 0.588).abs() < 1e-12);
+        assert_eq!(nu.method, Method::Propagated);
         // S(k) = c k^(-1/nu) inside the window, flat outside it.
         let k: Vec<f64> = (0..40).map(|i| 0.05 * 1.12f64.powi_free(i)).collect();
         let s: Vec<f64> = k
@@ -138,6 +214,54 @@ mod tests {
         let (nu, line) = nu_from_sk(&k, &s, 5.0, 1.0).unwrap();
         assert!((nu.value - 0.6).abs() < 1e-9, "{nu:?}");
         assert!(line.n >= 10);
+    }
+
+    /// The error of a weighted power-law exponent is its statistical error: the
+    /// points `y = 2 N^0.6 exp(s_N x)`, `x` standard normal, with known errors
+    /// `s_N` of `ln y` (reported as `err = s_N y`), repeated 4000 times: the
+    /// reported slope error (the same every time) is within 5% of the scatter
+    /// of the slope; one point without a statistical error leaves the exponent
+    /// without one.
+    #[test]
+    fn the_weighted_exponent_error_is_the_scatter_over_repeats() {
+        let n = [5.0f64, 10.0, 20.0, 40.0];
+        let s = [0.02f64, 0.05, 0.03, 0.1];
+        let mut r = Rng::new(21);
+        let (mut slopes, mut errs) = (Vec::new(), Vec::new());
+        for _ in 0..4000 {
+            let y: Vec<Est> = n
+                .iter()
+                .zip(&s)
+                .map(|(n, s)| {
+                    let v = 2.0 * n.powf(0.6) * (s * r.normal()).exp();
+                    Est::new(v, s * v, Method::Groups(8))
+                })
+                .collect();
+            let l = weighted_power_law(&n, &y).unwrap();
+            assert_eq!(l.b.method, Method::Propagated);
+            slopes.push(l.b.value);
+            errs.push(l.b.err);
+        }
+        let m = slopes.iter().sum::<f64>() / slopes.len() as f64;
+        let sd = (slopes.iter().map(|v| (v - m) * (v - m)).sum::<f64>()
+            / (slopes.len() - 1) as f64)
+            .sqrt();
+        let err = errs.iter().sum::<f64>() / errs.len() as f64;
+        println!(
+            "exponent: sd {sd:.4e}, reported {err:.4e} ({:.3}x)",
+            err / sd
+        );
+        assert!((m - 0.6).abs() < 4.0 * sd / 4000f64.sqrt(), "{m}");
+        assert!((err / sd - 1.0).abs() < 0.05, "{err} vs {sd}");
+        // A point without a statistical error: no error for the exponent.
+        let mut y: Vec<Est> = n
+            .iter()
+            .map(|n| Est::new(n.powf(0.6), 0.01, Method::Runs(3)))
+            .collect();
+        y[2].method = Method::CorrelatedFit(12);
+        let l = weighted_power_law(&n, &y).unwrap();
+        assert_eq!(l.b.method, Method::None);
+        assert!((l.b.value - 0.6).abs() < 1e-12 && l.b.err.is_nan());
     }
 
     trait PowiFree {

@@ -8,8 +8,8 @@ use serde::{Serialize, Serializer};
 pub enum Method {
     /// No error: too few samples or groups to estimate one.
     None,
-    /// Block averaging over time: the scatter of the means of `n` consecutive
-    /// blocks.
+    /// Block averaging over time: the scatter of the means (or of the same fit)
+    /// of `n` consecutive blocks.
     Blocks(usize),
     /// The scatter of the estimates of `n` independent groups of tracers
     /// (chains or particles), each group estimated as the whole is.
@@ -19,8 +19,10 @@ pub enum Method {
     Runs(usize),
     /// Propagated from the errors of the inputs.
     Propagated,
-    /// The residuals of a least-squares fit over `n` independent points (one per
-    /// chain length, or per slab of a time-averaged profile).
+    /// The residuals of a least-squares fit over `n` points taken as
+    /// independent. No reported estimate has it: the slabs of a time-averaged
+    /// profile are correlated (their fits take block errors), and the exponents
+    /// across chain lengths propagate the lengths' errors.
     Fit(usize),
     /// The residuals of a least-squares fit over `n` correlated points (the
     /// lags of one correlation function or one MSD, the wave numbers of one

@@ -2,7 +2,8 @@
 //! here; mean-square displacement, diffusion coefficient, autocorrelations and
 //! relaxation times in [`series`]; straight-line and power-law fits in [`fit`];
 //! the reverse-Poiseuille power-law profile fit and the rheology of slab profiles
-//! in [`profile`]. Every function is plain data in, plain data out; none knows
+//! in [`profile`]; the errors of fitted estimates from chain groups or time
+//! blocks in [`split`]. Every function is plain data in, plain data out; none knows
 //! about traces.
 
 pub mod fit;
@@ -11,14 +12,18 @@ pub mod profile;
 #[cfg(test)]
 pub mod rng;
 pub mod series;
+pub mod split;
 
-pub use fit::{Line, linear_fit, nu_from_size, nu_from_sk, power_law};
+pub use fit::{
+    Line, linear_fit, nu_from_size, nu_from_sk, power_law, weighted_fit, weighted_power_law,
+};
 pub use method::Method;
 pub use profile::{Rheo, RpfFit, peaks, rheology, rpf_fit, rpf_shape, shear_rate};
 pub use series::{
     Diffusion, GROUPS, autocorr, autocorr_vec, diffusion, diffusion_of, fit_lags, fit_msd, msd,
     relaxation_time, scatter, unwrap,
 };
+pub use split::{MIN_GROUPS, TIME_BLOCKS, block_fit, mean_profile, split_error};
 
 use serde::Serialize;
 

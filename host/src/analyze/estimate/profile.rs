@@ -50,7 +50,9 @@ fn rpf_rss(y: &[f64], v: &[f64], yc: f64, q: f64, p: f64) -> (f64, f64) {
 /// `p` is found by a scan in `ln p` over `[0.02, 50]` refined by golden section,
 /// with `Vc` linear at each `p`. Errors are from the Jacobian of the two
 /// parameters: `cov = s^2 (J^T J)^-1`, `s^2 = RSS / (n - 2)`; `kappa`'s by
-/// propagation. `rho_g` is `rho g`.
+/// propagation ([`Method::Fit`]: valid for independent slabs only; the
+/// analysis of a trace replaces them by block errors, see
+/// [`super::block_fit`]). `rho_g` is `rho g`.
 pub fn rpf_fit(y: &[f64], v: &[f64], l: f64, rho_g: f64) -> Option<RpfFit> {
     let half = l / 2.0;
     let (fy, fv): (Vec<f64>, Vec<f64>) = y
@@ -224,6 +226,8 @@ mod tests {
     use super::super::fit::linear_fit;
     use super::super::rng::Rng;
     use super::super::rpf_tau_xy;
+    use super::super::series::scatter;
+    use super::super::split::{block_fit, mean_profile};
     use super::*;
 
     #[test]
@@ -258,6 +262,69 @@ mod tests {
                 assert!((vc - rho_g * l * l / (32.0 * kappa)).abs() < 1e-12);
             }
         }
+    }
+
+    /// The block errors of the profile fit are its statistical errors: profiles
+    /// whose `p` and `Vc` fluctuate in time by 5% (AR(1), correlation 0.8 from
+    /// one profile to the next), with 1% white noise per slab, 1000 profiles,
+    /// repeated 150 times: the error from 10 time blocks is within a factor 1.6
+    /// of the true scatter of the fitted `p` and `Vc`; the Jacobian error of the
+    /// time-averaged profile (the old one) is far below it.
+    #[test]
+    fn block_errors_of_the_profile_fit_are_the_scatter_over_repeats() {
+        let (l, rho_g, p0, a) = (40.0f64, 0.02f64, 0.6f64, 0.8f64);
+        let q = l / 4.0;
+        let vc0 = p0 / (1.0 + p0) * (rho_g / 3.0).powf(1.0 / p0) * q.powf(1.0 + 1.0 / p0);
+        let ns = 40;
+        let w = l / ns as f64;
+        let y: Vec<f64> = (0..ns).map(|i| (i as f64 + 0.5) * w).collect();
+        let mut r = Rng::new(31);
+        let (mut ps, mut vcs) = (Vec::new(), Vec::new());
+        let (mut ep, mut ev, mut jp) = (Vec::new(), Vec::new(), Vec::new());
+        for _ in 0..150 {
+            let (mut ua, mut ub) = (r.normal(), r.normal());
+            let s = (1.0 - a * a).sqrt();
+            let rows: Vec<Vec<f64>> = (0..1000)
+                .map(|_| {
+                    ua = a * ua + s * r.normal();
+                    ub = a * ub + s * r.normal();
+                    let (p, vc) = (p0 * (1.0 + 0.05 * ua), vc0 * (1.0 + 0.05 * ub));
+                    y.iter()
+                        .map(|&yy| {
+                            let v = if yy < l / 2.0 {
+                                rpf_shape(yy, q, q, p, vc)
+                            } else {
+                                -rpf_shape(yy - l / 2.0, q, q, p, vc)
+                            };
+                            v + 0.01 * vc0 * r.normal()
+                        })
+                        .collect()
+                })
+                .collect();
+            let [p, vc] = block_fit(&rows, 10, |v| {
+                rpf_fit(&y, v, l, rho_g).map(|f| [f.p.value, f.vc.value])
+            })
+            .unwrap();
+            assert_eq!(p.method, Method::Blocks(10));
+            let old = rpf_fit(&y, &mean_profile(&rows, 0..rows.len()), l, rho_g).unwrap();
+            ps.push(p.value);
+            vcs.push(vc.value);
+            ep.push(p.err);
+            ev.push(vc.err);
+            jp.push(old.p.err);
+        }
+        let n = (ps.len() as f64).sqrt();
+        let (sp, sv) = (scatter(&ps) * n, scatter(&vcs) * n);
+        let (rp, rv, oj) = (mean(&ep) / sp, mean(&ev) / sv, mean(&jp) / sp);
+        println!(
+            "p: sd {sp:.3e}, block error {rp:.2}x, Jacobian {oj:.3}x; Vc: sd {sv:.3e}, block error {rv:.2}x"
+        );
+        assert!(
+            (0.6..1.6).contains(&rp) && (0.6..1.6).contains(&rv),
+            "{rp} {rv}"
+        );
+        assert!(oj < 0.5, "{oj}");
+        assert!((mean(&ps) / p0 - 1.0).abs() < 0.01, "{}", mean(&ps));
     }
 
     #[test]

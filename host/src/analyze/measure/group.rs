@@ -93,8 +93,11 @@ pub fn groups(results: &[TraceResult]) -> Vec<Group> {
         .collect()
 }
 
-/// Exponents across chain lengths (log-log straight-line fits, slope errors from
-/// the residuals: NaN with two lengths; `None` with fewer than two).
+/// Exponents across chain lengths: weighted log-log straight-line fits with the
+/// per-length statistical errors propagated into the slope's
+/// ([`est::weighted_power_law`], [`Method::Propagated`]); no error
+/// ([`Method::None`]) when an input has none. `None` with fewer than two
+/// lengths.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct Scaling {
     /// `nu` from `Rg^2 ~ N^(2 nu)`.
@@ -112,17 +115,17 @@ pub struct Scaling {
     pub tau_p_size_exponent: Option<Est>,
 }
 
-/// The exponent of a power law `y ~ x^e` through the points.
-fn slope(x: &[f64], y: &[f64]) -> Option<Est> {
-    est::power_law(x, y).map(|l| l.b)
+/// The exponent of a power law `y ~ x^e` through the estimates.
+fn slope(x: &[f64], y: &[Est]) -> Option<Est> {
+    est::weighted_power_law(x, y).map(|l| l.b)
 }
 
 /// The exponents of [`Scaling`] from the groups.
 pub fn scaling(g: &[Group]) -> Scaling {
     let n: Vec<f64> = g.iter().map(|g| g.beads as f64).collect();
-    let pairs = |f: &dyn Fn(&Group) -> Option<Est>| -> (Vec<f64>, Vec<f64>) {
+    let pairs = |f: &dyn Fn(&Group) -> Option<Est>| -> (Vec<f64>, Vec<Est>) {
         g.iter()
-            .filter_map(|gr| f(gr).map(|e| (gr.beads as f64, e.value)))
+            .filter_map(|gr| f(gr).map(|e| (gr.beads as f64, e)))
             .unzip()
     };
     let (dn, dv) = pairs(&|gr| gr.d_inf.or(gr.d));
@@ -135,7 +138,7 @@ pub fn scaling(g: &[Group]) -> Scaling {
             if let Some(t) = tau {
                 np.push(gr.beads as f64 / *p as f64);
                 size.push((*p as f64 * x2.value).sqrt());
-                tp.push(t.value);
+                tp.push(*t);
             }
         }
     }
@@ -147,12 +150,12 @@ pub fn scaling(g: &[Group]) -> Scaling {
     };
     Scaling {
         nu_rg: if distinct(&n) {
-            est::nu_from_size(&n, &g.iter().map(|g| g.rg2.value).collect::<Vec<_>>())
+            est::nu_from_size(&n, &g.iter().map(|g| g.rg2).collect::<Vec<_>>())
         } else {
             None
         },
         nu_re: if distinct(&n) {
-            est::nu_from_size(&n, &g.iter().map(|g| g.re2.value).collect::<Vec<_>>())
+            est::nu_from_size(&n, &g.iter().map(|g| g.re2).collect::<Vec<_>>())
         } else {
             None
         },
