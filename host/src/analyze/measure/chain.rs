@@ -21,7 +21,8 @@ pub struct ChainResult {
     pub dt_obs: f64,
     /// `C_G(j dt_obs)` of `dRg = Rg - <Rg>`, pooled over chains.
     pub c_g: Vec<f64>,
-    /// Relaxation time of `C_G` (exponential fit on `C in [0.1, 1]`).
+    /// Relaxation time of `C_G` (exponential fit on `C in [0.1, 1]`), its error
+    /// the scatter over chain groups or time blocks ([`est::split_error`]).
     pub tau_g: Option<Est>,
     /// Centre-of-mass MSD `g(j dt_obs)`, `j = 1..`, when the trace has `com`.
     pub msd: Vec<f64>,
@@ -39,7 +40,8 @@ pub struct ChainResult {
     pub k: Vec<f64>,
     /// Mean `S(k)` over time and chains.
     pub s_k: Vec<f64>,
-    /// `nu` from the `S(k)` slope on `1/Rg < k < 1/b` (`b` = rms bond length).
+    /// `nu` from the `S(k)` slope on `1/Rg < k < 1/b` (`b` = rms bond length),
+    /// its error the scatter over chain groups or time blocks.
     pub nu_sk: Option<Est>,
     /// Bond length `b` of the `S(k)` window `k < 1/b`: `sqrt(<Re^2> / (N - 1))`,
     /// the rms bond length of an ideal chain of this size (an overestimate for a
@@ -95,7 +97,7 @@ pub struct RouseMode {
     pub x2: Est,
     /// `<X_p(t).X_p(0)>/<X_p^2>` at `j dt_obs`.
     pub c: Vec<f64>,
-    /// Relaxation time.
+    /// Relaxation time, its error the scatter over chain groups or time blocks.
     pub tau: Option<Est>,
 }
 
@@ -180,7 +182,16 @@ pub(super) fn chains(t: &TraceData, obs: &[&Obs], dt_obs: f64, skip: f64) -> Cha
         .map(|s| s.into_iter().map(f64::sqrt).collect())
         .collect();
     let c_g = est::autocorr(&rg_series, max_lag);
-    let tau_g = est::relaxation_time(&c_g, dt_obs);
+    // The error: the scatter of tau_G over chain groups or time blocks.
+    let tau_g = est::relaxation_time(&c_g, dt_obs).map(|t| {
+        est::split_error(t.value, nc, obs.len(), |chains, r| {
+            let part: Option<Vec<Vec<f64>>> = chains
+                .iter()
+                .map(|&c| rg_series.get(c)?.get(r.clone()).map(<[f64]>::to_vec))
+                .collect();
+            est::relaxation_time(&est::autocorr(&part?, r.len() / 2), dt_obs).map(|t| t.value)
+        })
+    });
 
     let mut msd = Vec::new();
     let mut d_fit = None;
@@ -236,7 +247,16 @@ pub(super) fn chains(t: &TraceData, obs: &[&Obs], dt_obs: f64, skip: f64) -> Cha
                 })
                 .collect();
             let c = est::autocorr_vec(&series, max_lag);
-            let tau = est::relaxation_time(&c, dt_obs);
+            let tau = est::relaxation_time(&c, dt_obs).map(|t| {
+                est::split_error(t.value, nc, modes.len(), |chains, r| {
+                    let part: Option<Vec<Vec<[f64; 3]>>> = chains
+                        .iter()
+                        .map(|&c| series.get(c)?.get(r.clone()).map(<[[f64; 3]]>::to_vec))
+                        .collect();
+                    est::relaxation_time(&est::autocorr_vec(&part?, r.len() / 2), dt_obs)
+                        .map(|t| t.value)
+                })
+            });
             rouse.push(RouseMode {
                 p: p + 1,
                 x2: est::block_average(&x2_t, BLOCKS),
@@ -268,7 +288,26 @@ pub(super) fn chains(t: &TraceData, obs: &[&Obs], dt_obs: f64, skip: f64) -> Cha
             }
         }
         s_k = sum.iter().map(|v| v / cnt.max(1) as f64).collect();
-        nu_sk = est::nu_from_sk(&ks, &s_k, rg2.value.sqrt(), b).map(|x| x.0);
+        let rg = rg2.value.sqrt();
+        // The mean S(k) of some chains over some frames.
+        let part = |chains: &[usize], r: std::ops::Range<usize>| -> Vec<f64> {
+            let mut sum = vec![0.0; ks.len()];
+            let mut cnt = 0usize;
+            for frame in &sks[r] {
+                for chain in chains.iter().filter_map(|&c| frame.get(c)) {
+                    for (a, v) in sum.iter_mut().zip(chain) {
+                        *a += v;
+                    }
+                    cnt += 1;
+                }
+            }
+            sum.iter().map(|v| v / cnt.max(1) as f64).collect()
+        };
+        nu_sk = est::nu_from_sk(&ks, &s_k, rg, b).map(|(nu, _)| {
+            est::split_error(nu.value, nc, sks.len(), |chains, r| {
+                est::nu_from_sk(&ks, &part(chains, r), rg, b).map(|x| x.0.value)
+            })
+        });
         k = ks;
     }
     let bonds = bonds(t, skip);

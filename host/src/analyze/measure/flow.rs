@@ -32,7 +32,8 @@ pub struct FlowResult {
     /// Newtonian `v_max = rho g L^2 / (32 eta)` with the scene's `eta` and `rho`
     /// the [`FlowResult::number_mass_density`].
     pub newtonian_vmax: f64,
-    /// Power-law fit (docs/model.md section 8).
+    /// Power-law fit (docs/model.md section 8) of the time-averaged profile,
+    /// errors from block averaging in time of the fits.
     pub fit: Option<RpfFit>,
     /// Time-averaged number density (count over slab volume) per kind per slab,
     /// `number_density[kind][slab]`.
@@ -64,7 +65,8 @@ pub struct Balance {
     pub rms_deviation: f64,
     /// `rms_deviation / scale`.
     pub relative: f64,
-    /// Slope of `tau_xy` against `y` on the lower half (imposed: `-rho g`).
+    /// Slope of `tau_xy` against `y` on the lower half (imposed: `-rho g`), its
+    /// error from block averaging in time of the slope.
     pub slope_lower: Est,
     /// `-rho g`.
     pub slope_imposed: f64,
@@ -87,6 +89,25 @@ fn columns(rows: &[Option<&Vec<f64>>]) -> Option<Vec<Est>> {
 /// The values of the estimates.
 fn values(x: &[Est]) -> Vec<f64> {
     x.iter().map(|e| e.value).collect()
+}
+
+/// The power-law fit of the time-averaged `v_x` profile of `rows[t][slab]`,
+/// the errors of `p`, `Vc` and `kappa` from block averaging in time: the
+/// scatter of the fits of [`BLOCKS`] consecutive blocks' profiles over
+/// `sqrt(nb)` ([`est::block_fit`]; none with too few profiles or a failed
+/// block fit). The slabs of a time-averaged profile are correlated, so the
+/// fit's residuals are no error.
+fn rpf_blocks(y: &[f64], rows: &[Vec<f64>], l: f64, rho_g: f64) -> Option<RpfFit> {
+    let whole = est::rpf_fit(y, &est::mean_profile(rows, 0..rows.len()), l, rho_g)?;
+    let [p, vc, kappa] = est::block_fit(rows, BLOCKS, |v| {
+        est::rpf_fit(y, v, l, rho_g).map(|f| [f.p.value, f.vc.value, f.kappa.value])
+    })?;
+    Some(RpfFit {
+        p,
+        vc,
+        kappa,
+        rms: whole.rms,
+    })
 }
 
 /// The flow measurements of the profiles `prof` (the skip already dropped)
@@ -117,7 +138,8 @@ pub(super) fn flow(t: &TraceData, prof: &[&Prof], g: f64) -> FlowResult {
         .map(|(k, d)| cfg.masses[k] as f64 * est::mean(&values(d)))
         .sum();
     let rho_g = rho * g;
-    let fit = est::rpf_fit(&y, &values(&vx), l, rho_g);
+    let vx_rows: Vec<Vec<f64>> = prof.iter().map(|p| p.vx.clone()).collect();
+    let fit = rpf_blocks(&y, &vx_rows, l, rho_g);
     let newtonian_vmax = if cfg.eta > 0.0 {
         rho_g * l * l / (32.0 * cfg.eta as f64)
     } else {
@@ -195,13 +217,25 @@ pub(super) fn flow(t: &TraceData, prof: &[&Prof], g: f64) -> FlowResult {
         let scale = rho_g * l / 4.0;
         let lower: Vec<usize> = (0..ns).filter(|&i| y[i] < l / 2.0).collect();
         let ly: Vec<f64> = lower.iter().map(|&i| y[i]).collect();
-        let lt: Vec<f64> = lower.iter().map(|&i| tv[i]).collect();
-        if let Some(fit) = est::linear_fit(&ly, &lt) {
+        let tau_rows: Vec<Vec<f64>> = prof
+            .iter()
+            .filter_map(|p| p.stress.as_ref())
+            .map(|s| {
+                lower
+                    .iter()
+                    .filter_map(|&i| s.tau_xy.get(i).copied())
+                    .collect()
+            })
+            .collect();
+        // The slope over the slabs of each time block: its scatter is the error.
+        if let Some([slope]) = est::block_fit(&tau_rows, BLOCKS, |t| {
+            est::linear_fit(&ly, t).map(|f| [f.b.value])
+        }) {
             balance = Some(Balance {
                 scale,
                 rms_deviation: rms,
                 relative: rms / scale,
-                slope_lower: fit.b,
+                slope_lower: slope,
                 slope_imposed: -rho_g,
             });
         }
