@@ -1,6 +1,8 @@
 //! `sdpd analyze` on Lees-Edwards traces: the steady shear viscosity of the
 //! kT = 0 solvent against the lattice's effective viscosity, its normal-stress
-//! differences near zero, and no `shear_viscosity` without stresses or shear.
+//! differences near zero (N1 in 2D, N1 and N2 in 3D), the kT > 0 viscosity
+//! against the kT = 0 one within its error, and no `shear_viscosity` without
+//! stresses or shear.
 
 mod common;
 use common::*;
@@ -99,6 +101,105 @@ fn steady_solvent_shear_has_the_lattice_viscosity_and_no_normal_stresses() {
         text.contains("shear viscosity eta = <tau_xy> / measured gamma_dot = 4.9"),
         "{text}"
     );
+}
+
+/// The 3D box 12^3 (x at 4 supports), 400 steps from rest, the second half:
+/// eta within 2% of the kT = 0 value of the 2D box (the lattice viscosity
+/// does not depend on the third axis at this accuracy), `N1` and `N2` reported
+/// with block errors and below 5% of `tau_xy` (measured: 0.8% and 0.24%).
+#[test]
+fn three_d_shear_reports_small_normal_stress_differences() {
+    let d = scratch();
+    let mut run = SHEAR.to_vec();
+    run.retain(|a| *a != "box.n=[12,12,1]");
+    let i = run.iter().position(|a| *a == "--set").unwrap();
+    run.remove(i);
+    run.extend([
+        "--set",
+        "dim=3",
+        "--set",
+        "box.n=[12,12,12]",
+        "--set",
+        "output.stress=true",
+        "--steps",
+        "400",
+        "--out",
+        "s3.mcap",
+    ]);
+    ok(d.path(), &run);
+    let r = json(d.path(), &["analyze", "s3.mcap", "--json", "--skip", "0.5"]);
+    let s = &r["traces"][0]["shear_viscosity"];
+    let (tau, n1, n2) = (&s["tau_xy"], &s["n1"], &s["n2"]);
+    println!("3D: eta {}, N1 {n1}, N2 {n2}", s["eta"]);
+    for x in [tau, n1, n2] {
+        assert_eq!(x["method"], "block averaging, 10 blocks", "{x}");
+        assert!(f(&x["err"]) > 0.0, "{x}");
+    }
+    let t = f(&tau["value"]);
+    assert!(t > 0.0, "{tau}");
+    assert!(f(&n1["value"]).abs() < 0.05 * t, "{n1} vs {tau}");
+    assert!(f(&n2["value"]).abs() < 0.05 * t, "{n2} vs {tau}");
+    let want = eta_lattice();
+    assert!(
+        (f(&s["eta"]["value"]) / want - 1.0).abs() < 0.02,
+        "{} vs {want}",
+        s["eta"]
+    );
+    let text = ok(d.path(), &["analyze", "s3.mcap", "--skip", "0.5"]);
+    assert!(
+        text.contains("N2 = ") && !text.contains("N2 = n/a"),
+        "{text}"
+    );
+}
+
+/// [`SHEAR`] at gamma_dot = 0.1 for 2000 steps, the last 75%: at kT = 0.01 over
+/// 6 seeds, each `eta` within 4 of its reported (block) errors of the kT = 0
+/// value, the errors below 10% of eta (so the check has teeth; measured: 3%)
+/// and their mean within a factor 2.5 of the scatter of eta over the seeds.
+#[test]
+fn thermal_shear_viscosity_agrees_with_the_athermal_one_within_its_error() {
+    let d = scratch();
+    let eta = |kt: &str, seed: &str, out: &str| -> (f64, f64) {
+        let kt = format!("fluid.kt={kt}");
+        shear_run(
+            d.path(),
+            "2000",
+            out,
+            &[
+                "--set",
+                "output.stress=true",
+                "--set",
+                "shear.gamma_dot=0.1",
+                "--set",
+                &kt,
+                "--seed",
+                seed,
+            ],
+        );
+        let r = json(d.path(), &["analyze", out, "--json", "--skip", "0.25"]);
+        let e = &r["traces"][0]["shear_viscosity"]["eta"];
+        assert_eq!(e["method"], "block averaging, 10 blocks", "{e}");
+        (f(&e["value"]), f(&e["err"]))
+    };
+    let (eta0, err0) = eta("0", "1", "a.mcap");
+    let (mut v, mut e) = (Vec::new(), Vec::new());
+    for s in 1..=6 {
+        let (x, err) = eta("0.01", &s.to_string(), &format!("t{s}.mcap"));
+        println!("kT = 0.01 seed {s}: eta {x:.4} ± {err:.4} vs kT = 0 {eta0:.4} ± {err0:.1e}");
+        assert!(err > 0.0 && err < 0.1 * eta0, "{err}");
+        assert!(
+            (x - eta0).abs() < 4.0 * err.hypot(err0),
+            "{x} ± {err} vs {eta0}"
+        );
+        v.push(x);
+        e.push(err);
+    }
+    let n = v.len() as f64;
+    let m = v.iter().sum::<f64>() / n;
+    let sd = (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0)).sqrt();
+    let err = e.iter().sum::<f64>() / n;
+    println!("kT = 0.01: sd {sd:.4} over 6 seeds, mean reported error {err:.4}");
+    assert!((0.4..2.5).contains(&(err / sd)), "{err} vs {sd}");
 }
 
 #[test]
