@@ -213,7 +213,9 @@ mod tests {
     #[test]
     fn the_error_of_nu_from_sk_is_the_scatter_over_repeats() {
         let (nu, chains, frames, a) = (0.6f64, 16, 200, 0.95f64);
-        let k: Vec<f64> = (0..24).map(|i| 0.1 * 1.15f64.powi(i)).collect();
+        let k: Vec<f64> = (0..24)
+            .map(|i| 0.1 * (0.139_762 * i as f64).exp())
+            .collect();
         let (rg, b) = (8.0, 1.0);
         let mut r = Rng::new(13);
         let (mut values, mut errs) = (Vec::new(), Vec::new());
