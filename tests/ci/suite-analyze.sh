@@ -67,6 +67,21 @@ f = json.load(open(sys.argv[2]))["traces"][0]["flow"]
 for k in ("vx", "fit", "tau_xy", "n1", "n2", "sigma_diag", "balance", "rheology", "number_density", "number_mass_density"):
     assert f.get(k) is not None, k
 print("   fields present")
+
+# Every error is a statistical one or none: a fit residual only in d_fit.
+def methods(x, path):
+    if isinstance(x, dict):
+        if "method" in x and "err" in x:
+            yield path, x["method"]
+        for k, v in x.items():
+            yield from methods(v, path + "/" + k)
+    elif isinstance(x, list):
+        for i, v in enumerate(x):
+            yield from methods(v, path + "/" + str(i))
+for name in sys.argv[1:]:
+    for path, m in methods(json.load(open(name)), ""):
+        assert "fit residuals" not in m or "/d_fit/" in path, (name, path, m)
+print("   no fit residual as an error outside d_fit")
 PY
 test -s "$work/tables/f-profile.csv"
 test -s "$work/plots/f-fig10-tau-xy.svg"
