@@ -202,6 +202,58 @@ fn thermal_shear_viscosity_agrees_with_the_athermal_one_within_its_error() {
     assert!((0.4..2.5).contains(&(err / sd)), "{err} vs {sd}");
 }
 
+/// The peculiar temperature of a sheared thermal solvent: [`SHEAR`] at
+/// kT = 0.05, gamma_dot = 0.1, 12 slabs, 2000 steps, the last 75%. The mean
+/// flow puts `m (gamma_dot Ly)^2 / 12 = 0.12 = 2.4 kT` into `T_x`; the slab
+/// means removed leave the variation within a slab of width `w`,
+/// `m (gamma_dot w)^2 / 12`: the peculiar `T_x / kT` is
+/// `1 + (gamma_dot w)^2 / (12 kT)` within 3% (measured 1.0098 ± 0.0057
+/// against 1.0167; the slab means' thermal share left in, as before, made it
+/// 0.932) and `T_y / kT` 1 within 5% (1.014 ± 0.011).
+#[test]
+fn a_sheared_thermal_solvent_has_the_peculiar_temperature_of_its_kt() {
+    let d = scratch();
+    shear_run(
+        d.path(),
+        "2000",
+        "p.mcap",
+        &[
+            "--set",
+            "shear.gamma_dot=0.1",
+            "--set",
+            "fluid.kt=0.05",
+            "--set",
+            "output.profile_slabs=12",
+        ],
+    );
+    let r = json(d.path(), &["analyze", "p.mcap", "--json", "--skip", "0.25"]);
+    let t = &r["traces"][0]["temperature"];
+    println!("axes {}, peculiar {}", t["axes"], t["peculiar_axes"]);
+    assert_eq!(t["includes_mean_flow"], true);
+    let (kt, gd, w) = (0.05, 0.1, 1.0);
+    let flow = (gd * 12.0f64).powi_free(2) / 12.0 / kt;
+    let within = (gd * w).powi_free(2) / 12.0 / kt;
+    // Without the correction T_x holds the whole mean flow.
+    assert!(
+        (f(&t["axes"][0]["value"]) - 1.0 - flow).abs() < 0.1 * flow,
+        "{}",
+        t["axes"]
+    );
+    let px = f(&t["peculiar_axes"][0]["value"]);
+    let py = f(&t["peculiar_axes"][1]["value"]);
+    assert!((px / (1.0 + within) - 1.0).abs() < 0.03, "{px}");
+    assert!((py - 1.0).abs() < 0.05, "{py}");
+}
+
+trait PowiFree {
+    fn powi_free(self, n: u32) -> f64;
+}
+impl PowiFree for f64 {
+    fn powi_free(self, n: u32) -> f64 {
+        (0..n).fold(1.0, |a, _| a * self)
+    }
+}
+
 #[test]
 fn a_sheared_trace_without_stresses_says_why_it_has_no_viscosity() {
     let d = scratch();

@@ -134,7 +134,8 @@ pub fn measure(t: &TraceData, s: &Settings) -> TraceResult {
     let sums: Vec<f64> = obs.iter().map(|o| o.summation_density.mean).collect();
     let summation_density = (!sums.is_empty() && sums.iter().all(|&d| d > 0.0))
         .then(|| est::block_average(&sums, BLOCKS));
-    let is_flow = matches!(cfg.body, BodyForce::ReversePoiseuille { .. });
+    // A mean flow v_x(y): driven by the body force, or by Lees-Edwards images.
+    let is_flow = matches!(cfg.body, BodyForce::ReversePoiseuille { .. }) || cfg.shear.is_some();
     let temperature = temperature::temperature(t, obs, skip, prof, is_flow);
     let kt = cfg.kt as f64;
     let temperature_ratio = kind_temperature

@@ -1,6 +1,8 @@
 //! The temperature of one trace, from `/observables`: per axis, their mean and
-//! per kind, over the scene's set `kT`; in a flow also the peculiar temperature,
-//! the mean flow of `/profiles` removed.
+//! per kind, over the scene's set `kT`; in a flow (reverse Poiseuille or
+//! Lees-Edwards shear) also the peculiar temperature, the mean flow of
+//! `/profiles` removed (its `v_x` slab means: the only component `/profiles`
+//! holds).
 
 use super::super::data::{Obs, Prof, TraceData};
 use super::super::estimate::{self as est, BLOCKS, Est};
@@ -24,7 +26,8 @@ pub struct TemperatureResult {
     pub mean: Est,
     /// `kind_temperature / kT_set` per kind.
     pub kinds: Vec<Est>,
-    /// Whether the temperatures above include a mean flow (a flow scene):
+    /// Whether the temperatures above include a mean flow (a reverse-Poiseuille
+    /// or Lees-Edwards scene):
     /// `/observables` removes the centre-of-mass velocity only.
     pub includes_mean_flow: bool,
     /// The peculiar `T_a / kT_set` per axis, the mean flow removed slab by slab
@@ -94,12 +97,14 @@ pub fn temperature(
 }
 
 /// How [`peculiar`] removes the mean flow.
-const PECULIAR: &str = "T_x less m sum_slabs n_s (v_x,s - u_x)^2 / (N - 1), the slab means of /profiles at the same steps; the flow's variation within a slab stays in";
+const PECULIAR: &str = "peculiar T_x = [(N - 1) T_x - m sum_slabs n_s (v_x,s - u_x)^2] / (N - S), the S slab means of /profiles at the same steps removed with their S - 1 degrees of freedom; the flow's variation within a slab stays in, and /profiles holds no slab means of v_y, v_z, so T_y, T_z are as measured";
 
 /// The per-axis temperatures of the observations that have a profile at the
-/// same step, the mean flow's share of `T_x` removed: `m sum_s n_s (v_s - u)^2 /
-/// (N - 1)` over the slabs `s` (`n_s` particles, mean `v_x` `v_s`, `u` their
-/// mean). Needs one mass for every kind (`/profiles` holds one `v_x` per slab);
+/// same step, the mean flow's share of `T_x` removed: `[(N - 1) T_x - m sum_s
+/// n_s (v_s - u)^2] / (N - S)` over the `S` occupied slabs `s` (`n_s`
+/// particles, mean `v_x` `v_s`, `u` their mean): `T_x` has `N - 1` degrees of
+/// freedom and the slab means take `S - 1` of them (dividing by `N - 1`
+/// instead left their thermal share out, `(S - 1) / (N - 1)` low). Needs one mass for every kind (`/profiles` holds one `v_x` per slab);
 /// the error message says what is missing.
 fn peculiar(t: &TraceData, obs: &[&Obs], prof: &[&Prof]) -> Result<Vec<[f64; 3]>, String> {
     let cfg = &t.spec.config;
@@ -131,7 +136,13 @@ fn peculiar(t: &TraceData, obs: &[&Obs], prof: &[&Prof]) -> Result<Vec<[f64; 3]>
                 .map(|(&c, v)| c as f64 * (v - u) * (v - u))
                 .sum();
             let mut x = o.temperature;
-            x[0] -= m * flow / (n - 1.0);
+            // T_x has N - 1 degrees of freedom (the centre of mass removed);
+            // the slab means take S - 1 more, their thermal share included.
+            let slabs = p.count.iter().filter(|&&c| c > 0).count() as f64;
+            if n <= slabs {
+                return None;
+            }
+            x[0] = ((n - 1.0) * x[0] - m * flow) / (n - slabs);
             Some(x)
         })
         .collect();
