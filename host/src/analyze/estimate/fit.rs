@@ -149,8 +149,11 @@ pub fn nu_from_size(n: &[f64], r2: &[Est]) -> Option<Est> {
 }
 
 /// Flory exponent from the structure factor: `S(k) ~ k^(-1/nu)` on
-/// `1/Rg < k < 1/b`, so `nu = -1/slope` (error `err_slope / slope^2`). `None`
-/// with fewer than two wave numbers in the window.
+/// `1/Rg < k < 1/b`, so `nu = -1/slope` (error `err_slope / slope^2`, the
+/// fit's residual over correlated wave numbers: the analysis of a trace
+/// reports the scatter over chain groups or time blocks instead,
+/// [`super::split_error`]). `None` with fewer than two wave numbers in the
+/// window.
 pub fn nu_from_sk(k: &[f64], s: &[f64], rg: f64, b: f64) -> Option<(Est, Line)> {
     let (kx, sy): (Vec<f64>, Vec<f64>) = k
         .iter()

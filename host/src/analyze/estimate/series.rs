@@ -125,7 +125,9 @@ pub fn autocorr_vec(series: &[Vec<[f64; 3]>], max_lag: usize) -> Vec<f64> {
 /// first below 0.1). `tau = -1/slope`, error `err_slope / slope^2`. `None` when
 /// `C` never falls below 0.1 within the lags (the run is too short for this
 /// time), when fewer than two points are in the window (the sampling is too
-/// coarse), or when the slope is not negative.
+/// coarse), or when the slope is not negative. The error returned is the fit's
+/// residual ([`Method::CorrelatedFit`]); the analysis of a trace reports the
+/// scatter over chain groups or time blocks instead ([`super::split_error`]).
 pub fn relaxation_time(c: &[f64], dt: f64) -> Option<Est> {
     let mut t = Vec::new();
     let mut y = Vec::new();
