@@ -4,7 +4,7 @@
 # reverse-Poiseuille run of the same fluid (Table 2), through its power-law fit
 # (eta = kappa gamma_dot^(p - 1)) and its slab-by-slab tau_xy / (dv/dy).
 #
-#   examples/paper/shear-curve.sh [OUT]    # about 25 core-minutes
+#   examples/paper/shear-curve.sh [OUT]    # 15-25 core-minutes
 #
 # Lees-Edwards: 12 x 16 x 9 sites filled with 69 chains of 25 beads (the melt-n25
 # fluid; 3 solvent particles), STEPS steps (default 12000) at each rate of RATES
