@@ -259,6 +259,10 @@ pub struct Slab {
     pub y: Real,
     /// Mean `v_x` of the particles in the slab (0 when empty).
     pub vx: Real,
+    /// Mean `v_y` of the particles in the slab (0 when empty).
+    pub vy: Real,
+    /// Mean `v_z` of the particles in the slab (0 when empty; 0 in 2D).
+    pub vz: Real,
     /// Particles in the slab.
     pub count: u32,
     /// Number density of each kind (particles per unit volume; per unit area in 2D).
@@ -266,7 +270,7 @@ pub struct Slab {
 }
 
 /// Fill `slabs` (equal widths across `[0, Ly)`) with the current profile of mean
-/// `v_x` and number density per kind.
+/// velocity (`v_x`, `v_y`, `v_z`) and number density per kind.
 pub fn profile(sim: &Sim<'_>, slabs: &mut [Slab]) {
     let ns = slabs.len();
     if ns == 0 {
@@ -292,12 +296,17 @@ pub fn profile(sim: &Sim<'_>, slabs: &mut [Slab]) {
         }
         let s = &mut slabs[k];
         s.vx += v.x;
+        s.vy += v.y;
+        s.vz += v.z;
         s.count += 1;
         s.density[sim.kinds()[i] as usize] += 1.0;
     }
     for s in slabs.iter_mut() {
         if s.count > 0 {
-            s.vx /= s.count as Real;
+            let n = s.count as Real;
+            s.vx /= n;
+            s.vy /= n;
+            s.vz /= n;
         }
         for d in &mut s.density {
             *d /= vol;

@@ -136,6 +136,8 @@ impl App {
             slabs: [Slab {
                 y: 0.0,
                 vx: 0.0,
+                vy: 0.0,
+                vz: 0.0,
                 count: 0,
                 density: [0.0; sdpd::MAX_KINDS],
             }; MAX_SLABS],

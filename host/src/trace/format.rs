@@ -318,6 +318,8 @@ pub fn profiles_schema() -> Value {
             "time": {"type": "number"},
             "y": {"type": "array", "items": number(), "description": "slab centres along y"},
             "vx": {"type": "array", "items": number(), "description": "mean v_x of each slab (0 when empty)"},
+            "vy": {"type": "array", "items": number(), "description": "mean v_y of each slab (0 when empty; absent in older traces)"},
+            "vz": {"type": "array", "items": number(), "description": "mean v_z of each slab (0 when empty, 0 in 2D; absent in older traces)"},
             "count": {"type": "array", "items": {"type": "integer", "minimum": 0}, "description": "particles in each slab"},
             "number_density": {"type": "array", "items": {"type": "array", "items": number()},
                 "description": "number density of each kind in each slab: number_density[kind][slab], the particle count over the slab volume (area in 2D); called density in older traces"},

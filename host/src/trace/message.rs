@@ -133,6 +133,12 @@ pub struct Profiles {
     pub y: Vec<f64>,
     /// Mean `v_x` per slab.
     pub vx: Vec<f64>,
+    /// Mean `v_y` per slab (empty in traces written before it was added).
+    #[serde(default)]
+    pub vy: Vec<f64>,
+    /// Mean `v_z` per slab (0 in 2D; empty in traces written before it was added).
+    #[serde(default)]
+    pub vz: Vec<f64>,
     /// Particles per slab.
     #[serde(default)]
     pub count: Vec<u32>,

@@ -394,6 +394,8 @@ impl Trace {
             time: num(sim.time()),
             y: self.slabs.iter().map(|s| num(s.y)).collect(),
             vx: self.slabs.iter().map(|s| num(s.vx)).collect(),
+            vy: self.slabs.iter().map(|s| num(s.vy)).collect(),
+            vz: self.slabs.iter().map(|s| num(s.vz)).collect(),
             count: self.slabs.iter().map(|s| s.count).collect(),
             number_density: (0..kinds)
                 .map(|k| self.slabs.iter().map(|s| num(s.density[k])).collect())
