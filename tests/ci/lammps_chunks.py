@@ -1,5 +1,10 @@
-"""The blocks of a LAMMPS `fix ave/chunk` file (the exported scene's profiles.txt),
-shared by the LAMMPS comparison scripts."""
+"""The velocity profiles of both codes, shared by the LAMMPS comparison scripts:
+the blocks of a LAMMPS `fix ave/chunk` file (the exported scene's profiles.txt) and
+the `/profiles` messages of an sdpd trace."""
+
+import json
+
+from mcap.reader import make_reader
 
 
 def read_chunks(path, *columns):
@@ -22,4 +27,14 @@ def read_chunks(path, *columns):
             for c in columns:
                 block[c].append(float(f[cols.index(c)]))
         out.append((step, block))
+    return out
+
+
+def sdpd_profiles(path):
+    """[(step, slab centres, mean v_x)] of the `/profiles` messages of an sdpd trace."""
+    out = []
+    with open(path, "rb") as f:
+        for _, _, message in make_reader(f).iter_messages(topics=["/profiles"]):
+            doc = json.loads(message.data)
+            out.append((doc["step"], doc["y"], doc["vx"]))
     return out

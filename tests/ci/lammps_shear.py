@@ -27,23 +27,12 @@ import json
 import math
 import sys
 
-from mcap.reader import make_reader
-
-from lammps_chunks import read_chunks
+from lammps_chunks import read_chunks, sdpd_profiles
 
 try:
     import tomllib
 except ImportError:  # Python < 3.11
     import tomli as tomllib
-
-
-def sdpd_profiles(path):
-    out = []
-    with open(path, "rb") as f:
-        for _, _, message in make_reader(f).iter_messages(topics=["/profiles"]):
-            doc = json.loads(message.data)
-            out.append((doc["step"], doc["y"], doc["vx"]))
-    return out
 
 
 def lammps_profiles(path, ly):
