@@ -73,7 +73,9 @@ pub fn power_law(x: &[f64], y: &[f64]) -> Option<Line> {
 /// Weighted least squares `y = a + b x`, the points weighted by `1 / sy^2`,
 /// with the errors of `a` and `b` propagated from the points' standard errors
 /// `sy`: `var(b) = S / D`, `var(a) = Sxx / D`, `D = S Sxx - Sx^2` (sums of the
-/// weights, `w x`, `w x^2`) ([`Method::Propagated`]). When a point has no
+/// weights, `w x`, `w x^2`) ([`Method::Propagated`]), both scaled by
+/// `sqrt(chi^2 / (n - 2))` when that is above 1 (points scattering about the line
+/// by more than their errors: the model's misfit counts). When a point has no
 /// error (`sy` not finite or not positive), the ordinary least-squares line
 /// without errors ([`Method::None`]). `None` with fewer than two points or all
 /// `x` equal.
@@ -112,9 +114,24 @@ pub fn weighted_fit(x: &[f64], y: &[f64], sy: &[f64]) -> Option<Line> {
     }
     let b = (s * sxy - sx * sy_) / d;
     let a = (sxx * sy_ - sx * sxy) / d;
+    // Points that scatter about the line by more than their errors say (chi^2
+    // per degree of freedom above 1): the errors scaled by sqrt(chi^2 / dof).
+    let chi2: f64 = pts
+        .iter()
+        .map(|&(px, py, e)| {
+            let r = (py - a - b * px) / e;
+            r * r
+        })
+        .sum();
+    let misfit = if n > 2 {
+        (chi2 / (n - 2) as f64).sqrt()
+    } else {
+        1.0
+    };
+    let scale = if misfit > 1.0 { misfit } else { 1.0 };
     Some(Line {
-        a: Est::new(a, (sxx / d).sqrt(), Method::Propagated),
-        b: Est::new(b, (s / d).sqrt(), Method::Propagated),
+        a: Est::new(a, scale * (sxx / d).sqrt(), Method::Propagated),
+        b: Est::new(b, scale * (s / d).sqrt(), Method::Propagated),
         n,
     })
 }
@@ -222,9 +239,8 @@ mod tests {
     /// The error of a weighted power-law exponent is its statistical error: the
     /// points `y = 2 N^0.6 exp(s_N x)`, `x` standard normal, with known errors
     /// `s_N` of `ln y` (reported as `err = s_N y`), repeated 4000 times: the
-    /// reported slope error (the same every time) is within 5% of the scatter
-    /// of the slope; one point without a statistical error leaves the exponent
-    /// without one.
+    /// median reported slope error is within 5% of the scatter of the slope;
+    /// one point without a statistical error leaves the exponent without one.
     #[test]
     fn the_weighted_exponent_error_is_the_scatter_over_repeats() {
         let n = [5.0f64, 10.0, 20.0, 40.0];
@@ -249,7 +265,10 @@ mod tests {
         let sd = (slopes.iter().map(|v| (v - m) * (v - m)).sum::<f64>()
             / (slopes.len() - 1) as f64)
             .sqrt();
-        let err = errs.iter().sum::<f64>() / errs.len() as f64;
+        // The median: the error is the propagated one unless chi^2 / dof > 1,
+        // which with 2 degrees of freedom happens in 25% of the repeats.
+        errs.sort_by(f64::total_cmp);
+        let err = errs[errs.len() / 2];
         println!(
             "exponent: sd {sd:.4e}, reported {err:.4e} ({:.3}x)",
             err / sd
@@ -265,6 +284,37 @@ mod tests {
         let l = weighted_power_law(&n, &y).unwrap();
         assert_eq!(l.b.method, Method::None);
         assert!((l.b.value - 0.6).abs() < 1e-12 && l.b.err.is_nan());
+    }
+
+    /// Points that scatter 3x more than their stated errors (8 lengths, 4000
+    /// repeats): the propagated error alone would be 3x too small; scaled by
+    /// `sqrt(chi^2 / dof)` the mean reported error is within 15% of the slope's
+    /// scatter (`E sqrt(chi^2_6 / 6)` = 0.96).
+    #[test]
+    fn a_weighted_exponent_that_misfits_takes_the_scatter_as_its_error() {
+        let n = [5.0f64, 7.0, 10.0, 14.0, 20.0, 28.0, 40.0, 56.0];
+        let s = 0.03f64;
+        let mut r = Rng::new(5);
+        let (mut slopes, mut errs) = (Vec::new(), Vec::new());
+        for _ in 0..4000 {
+            let y: Vec<Est> = n
+                .iter()
+                .map(|n| {
+                    let v = 2.0 * n.powf(0.6) * (3.0 * s * r.normal()).exp();
+                    Est::new(v, s * v, Method::Groups(8))
+                })
+                .collect();
+            let l = weighted_power_law(&n, &y).unwrap();
+            slopes.push(l.b.value);
+            errs.push(l.b.err);
+        }
+        let m = slopes.iter().sum::<f64>() / slopes.len() as f64;
+        let sd = (slopes.iter().map(|v| (v - m) * (v - m)).sum::<f64>()
+            / (slopes.len() - 1) as f64)
+            .sqrt();
+        let err = errs.iter().sum::<f64>() / errs.len() as f64;
+        println!("misfit: sd {sd:.4e}, reported {err:.4e} ({:.3}x)", err / sd);
+        assert!((err / sd - 1.0).abs() < 0.15, "{err} vs {sd}");
     }
 
     trait PowiFree {
