@@ -244,27 +244,7 @@ mod tests {
     #[test]
     fn the_weighted_exponent_error_is_the_scatter_over_repeats() {
         let n = [5.0f64, 10.0, 20.0, 40.0];
-        let s = [0.02f64, 0.05, 0.03, 0.1];
-        let mut r = Rng::new(21);
-        let (mut slopes, mut errs) = (Vec::new(), Vec::new());
-        for _ in 0..4000 {
-            let y: Vec<Est> = n
-                .iter()
-                .zip(&s)
-                .map(|(n, s)| {
-                    let v = 2.0 * n.powf(0.6) * (s * r.normal()).exp();
-                    Est::new(v, s * v, Method::Groups(8))
-                })
-                .collect();
-            let l = weighted_power_law(&n, &y).unwrap();
-            assert_eq!(l.b.method, Method::Propagated);
-            slopes.push(l.b.value);
-            errs.push(l.b.err);
-        }
-        let m = slopes.iter().sum::<f64>() / slopes.len() as f64;
-        let sd = (slopes.iter().map(|v| (v - m) * (v - m)).sum::<f64>()
-            / (slopes.len() - 1) as f64)
-            .sqrt();
+        let (m, sd, mut errs) = repeated_exponents(&n, &[0.02, 0.05, 0.03, 0.1], 1.0, 21);
         // The median: the error is the propagated one unless chi^2 / dof > 1,
         // which with 2 degrees of freedom happens in 25% of the repeats.
         errs.sort_by(f64::total_cmp);
@@ -286,25 +266,23 @@ mod tests {
         assert!((l.b.value - 0.6).abs() < 1e-12 && l.b.err.is_nan());
     }
 
-    /// Points that scatter 3x more than their stated errors (8 lengths, 4000
-    /// repeats): the propagated error alone would be 3x too small; scaled by
-    /// `sqrt(chi^2 / dof)` the mean reported error is within 15% of the slope's
-    /// scatter (`E sqrt(chi^2_6 / 6)` = 0.96).
-    #[test]
-    fn a_weighted_exponent_that_misfits_takes_the_scatter_as_its_error() {
-        let n = [5.0f64, 7.0, 10.0, 14.0, 20.0, 28.0, 40.0, 56.0];
-        let s = 0.03f64;
-        let mut r = Rng::new(5);
+    /// The weighted power-law exponent of `y = 2 N^0.6 exp(spread s_N x)`, `x`
+    /// standard normal, the points reported with the errors `s_N y`, over 4000
+    /// repeats: the mean and scatter of the exponent, and its reported errors.
+    fn repeated_exponents(n: &[f64], s: &[f64], spread: f64, seed: u64) -> (f64, f64, Vec<f64>) {
+        let mut r = Rng::new(seed);
         let (mut slopes, mut errs) = (Vec::new(), Vec::new());
         for _ in 0..4000 {
             let y: Vec<Est> = n
                 .iter()
-                .map(|n| {
-                    let v = 2.0 * n.powf(0.6) * (3.0 * s * r.normal()).exp();
+                .zip(s)
+                .map(|(n, s)| {
+                    let v = 2.0 * n.powf(0.6) * (spread * s * r.normal()).exp();
                     Est::new(v, s * v, Method::Groups(8))
                 })
                 .collect();
-            let l = weighted_power_law(&n, &y).unwrap();
+            let l = weighted_power_law(n, &y).unwrap();
+            assert_eq!(l.b.method, Method::Propagated);
             slopes.push(l.b.value);
             errs.push(l.b.err);
         }
@@ -312,6 +290,17 @@ mod tests {
         let sd = (slopes.iter().map(|v| (v - m) * (v - m)).sum::<f64>()
             / (slopes.len() - 1) as f64)
             .sqrt();
+        (m, sd, errs)
+    }
+
+    /// Points that scatter 3x more than their stated errors (8 lengths, 4000
+    /// repeats): the propagated error alone would be 3x too small; scaled by
+    /// `sqrt(chi^2 / dof)` the mean reported error is within 15% of the slope's
+    /// scatter (`E sqrt(chi^2_6 / 6)` = 0.96).
+    #[test]
+    fn a_weighted_exponent_that_misfits_takes_the_scatter_as_its_error() {
+        let n = [5.0f64, 7.0, 10.0, 14.0, 20.0, 28.0, 40.0, 56.0];
+        let (_, sd, errs) = repeated_exponents(&n, &[0.03; 8], 3.0, 5);
         let err = errs.iter().sum::<f64>() / errs.len() as f64;
         println!("misfit: sd {sd:.4e}, reported {err:.4e} ({:.3}x)", err / sd);
         assert!((err / sd - 1.0).abs() < 0.15, "{err} vs {sd}");
