@@ -4,16 +4,21 @@
 # reverse-Poiseuille run of the same fluid (Table 2), through its power-law fit
 # (eta = kappa gamma_dot^(p - 1)) and its slab-by-slab tau_xy / (dv/dy).
 #
-#   examples/paper/shear-curve.sh [OUT]    # 15-25 core-minutes
+#   examples/paper/shear-curve.sh quick [OUT]    # 15-25 core-minutes
 #
 # Lees-Edwards: 12 x 16 x 9 sites filled with 69 chains of 25 beads (the melt-n25
 # fluid; 3 solvent particles), STEPS steps (default 12000) at each rate of RATES
 # (s^-1, default "25 50 100 200"), the second half averaged. Reverse-Poiseuille:
 # melt-n25 at rpf.sh's quick size (9 x 73 x 9, 16000 steps, second half averaged).
-# Writes OUT/ (default runs/shear-curve): the traces, le.json, rpf.json and
+# quick is the one size. Writes OUT/ (default runs/shear-curve): the traces,
+# le.json, rpf.json and
 # shear-curve.json (the comparison, by shear-curve.py). SDPD names the sdpd binary.
 set -euo pipefail
-out=${1:-runs/shear-curve}
+case ${1:-} in
+quick) ;;
+*) echo "usage: $0 quick [OUT]" >&2; exit 2 ;;
+esac
+out=${2:-runs/shear-curve}
 sdpd=${SDPD:-sdpd}
 steps=${STEPS:-12000}
 rates=${RATES:-25 50 100 200}
