@@ -98,15 +98,15 @@ fn values(x: &[Est]) -> Vec<f64> {
 /// block fit). The slabs of a time-averaged profile are correlated, so the
 /// fit's residuals are no error.
 fn rpf_blocks(y: &[f64], rows: &[Vec<f64>], l: f64, rho_g: f64) -> Option<RpfFit> {
-    let whole = est::rpf_fit(y, &est::mean_profile(rows, 0..rows.len()), l, rho_g)?;
-    let [p, vc, kappa] = est::block_fit(rows, BLOCKS, |v| {
-        est::rpf_fit(y, v, l, rho_g).map(|f| [f.p.value, f.vc.value, f.kappa.value])
+    // The rms residual rides along: its value is the whole profile's fit's.
+    let [p, vc, kappa, rms] = est::block_fit(rows, BLOCKS, |v| {
+        est::rpf_fit(y, v, l, rho_g).map(|f| [f.p.value, f.vc.value, f.kappa.value, f.rms])
     })?;
     Some(RpfFit {
         p,
         vc,
         kappa,
-        rms: whole.rms,
+        rms: rms.value,
     })
 }
 
