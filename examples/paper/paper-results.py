@@ -4,6 +4,8 @@
     examples/paper/paper-results.py --single-chain DIR/analysis/main/report.json \
         [--rpf runs/rpf-quick/report.json] [-o docs/paper-results.json]
 
+(--rpf: rpf.sh's report, or rpf-campaign.sh's analysis/main/report.json.)
+
 Reads `sdpd analyze --json` reports, never hand-typed numbers. Single chain (paper
 section 3): the exponents across chain lengths by weighted least squares in
 log-log, each length's value the mean over its seeds with the error of that mean
@@ -125,7 +127,7 @@ def rpf(report):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--single-chain", required=True, help="analyze --json report of the campaign")
-    ap.add_argument("--rpf", help="analyze --json report of examples/paper/rpf.sh")
+    ap.add_argument("--rpf", help="analyze --json report of examples/paper/rpf.sh or rpf-campaign.sh")
     ap.add_argument("-o", "--out", default="docs/paper-results.json")
     a = ap.parse_args()
     rep = json.load(open(a.single_chain))

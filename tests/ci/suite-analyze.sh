@@ -148,9 +148,35 @@ for k in ("nu_rg", "nu_d", "nu_tau_z", "tau_p_exponent"):
 print("   campaign: 4 runs joined from their segments; paper-results.json written")
 PY
 
-echo "-- the committed campaign's checkpoints still resume (format and physics hash)"
+echo "-- the reverse-Poiseuille campaign, quick: joined segments give the whole run's flow"
+SDPD="$sdpd" bash examples/paper/rpf-campaign.sh quick "$work/rpf-camp" > /dev/null
+SDPD="$sdpd" bash examples/paper/rpf-campaign.sh status "$work/rpf-camp" | tail -n 1 | grep -q "runs not finished: 0"
+"$venv/bin/python" - "$work/rpf-camp/analysis/main/report.json" "$work/rpf-camp/whole/report.json" <<'PY'
+import json, sys
+runs = {t["scene"]: t for t in json.load(open(sys.argv[1]))["traces"]}
+whole = json.load(open(sys.argv[2]))["traces"]
+assert sorted(runs) == ["melt-n5", "rpf-solvent"], sorted(runs)
+for t in runs.values():
+    assert t["path"].count(" + ") == 2 and t["steps"][1] == 600, (t["path"], t["steps"])
+    assert t["flow"]["fit"]["p"]["err"] > 0, t["flow"]["fit"]
+# Three segments resumed from checkpoints hold the same states as one run, so
+# every profile, fit and stress of the flow is the same number.
+assert len(whole) == 1 and runs["rpf-solvent"]["flow"] == whole[0]["flow"]
+assert runs["rpf-solvent"]["observations"] == whole[0]["observations"] == 25
+print("   rpf campaign: 2 runs of 3 segments; the solvent's flow equals its run in one piece")
+PY
+"$venv/bin/python" examples/paper/paper-results.py --single-chain "$camp/analysis/main/report.json" \
+  --rpf "$work/rpf-camp/analysis/main/report.json" \
+  -o "$work/rpf-results.json" > /dev/null
+"$venv/bin/python" - "$work/rpf-results.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))["rpf"]
+assert r["solvent"]["p"][1] > 0 and r["n5"]["vc"][1] > 0 and r["n25"] is None, r
+PY
+
+echo "-- the committed campaigns' checkpoints still resume (format and physics hash)"
 n=0
-for ck in examples/paper/campaign/runs/*/seg-*.ckpt; do
+for ck in examples/paper/*campaign/runs/*/seg-*.ckpt; do
   [ -e "$ck" ] || continue
   "$sdpd" resume "$ck" --steps 3 --out "$work/resume-$n.mcap" -q
   n=$((n + 1))
