@@ -484,6 +484,51 @@ fn a_resumed_run_is_joined_to_the_run_it_continues() {
     assert_eq!(two["traces"].as_array().unwrap().len(), 2);
 }
 
+/// A segment killed hard ends at its last complete record, which may be the grid
+/// step before a checkpoint that is not on the observation grid; the resume from
+/// that checkpoint starts past the segment's end but misses no grid step, so it
+/// is joined: the joined run measures what the run in one piece does. A resume
+/// that leaves a grid step out is kept apart.
+#[test]
+fn a_resume_from_a_checkpoint_off_the_grid_joins_without_a_missing_step() {
+    let d = scratch();
+    chain_run(d.path(), "400", "full.mcap");
+    // Observations every 4 steps: `a` ends at 161 (its last grid step 160), the
+    // checkpoints at 162 (the next grid step 164 still to come) and 166 (past it).
+    chain_run(d.path(), "161", "a.mcap");
+    chain_run(d.path(), "162", "k.mcap");
+    chain_run(d.path(), "166", "g.mcap");
+    ok(
+        d.path(),
+        &[
+            "resume", "k.ckpt", "--steps", "238", "--out", "b.mcap", "-q",
+        ],
+    );
+    ok(
+        d.path(),
+        &[
+            "resume", "g.ckpt", "--steps", "234", "--out", "c.mcap", "-q",
+        ],
+    );
+    let full = json(d.path(), &["analyze", "full.mcap", "--json", "--skip", "0"]);
+    let joined = json(
+        d.path(),
+        &["analyze", "a.mcap", "b.mcap", "--json", "--skip", "0"],
+    );
+    let (tf, tj) = (&full["traces"], &joined["traces"]);
+    assert_eq!(tj.as_array().unwrap().len(), 1, "{joined}");
+    assert_eq!(tj[0]["path"], "a.mcap + b.mcap");
+    assert_eq!(tj[0]["observations"], tf[0]["observations"]);
+    for key in ["rg2", "re2", "c_g", "msd", "rouse"] {
+        assert_eq!(tj[0]["chain"][key], tf[0]["chain"][key], "{key}");
+    }
+    let gap = json(
+        d.path(),
+        &["analyze", "a.mcap", "c.mcap", "--json", "--skip", "0"],
+    );
+    assert_eq!(gap["traces"].as_array().unwrap().len(), 2, "{gap}");
+}
+
 /// A small 2D solvent with 64 one-bead chains: the solvent tracers' `D` agrees
 /// with the one-bead chains' (the same particles but for their kind) within
 /// their combined errors, each error the scatter of tracer groups; a run without

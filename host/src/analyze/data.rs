@@ -143,10 +143,13 @@ fn bond_lengths(frame: &serde_json::Value) -> Vec<f64> {
 }
 
 /// Join the traces that continue one another: a run and its resumes share the
-/// scene's physics hash and seed, and each starts at or before the step where the
-/// one before it ends (a resume starts at its checkpoint's step; an interrupted or
-/// killed segment may run past the checkpoint its successor resumed from, with
-/// the same states, since resume is bit-identical). Joined traces keep the first
+/// scene's physics hash and seed, and each starts no later than the first step of
+/// the observation grid (the multiples of `observe_every`, the steps the
+/// measurements use) that the one before it did not reach. A resume starts at its
+/// checkpoint's step; an interrupted segment may run past the checkpoint its
+/// successor resumed from, with the same states, since resume is bit-identical;
+/// a killed one ends at its last complete record, which may be the grid step
+/// before a checkpoint that is not on the grid. Joined traces keep the first
 /// one's path with ` + ` and the others' appended, the last one's status, and every
 /// observation, profile and frame once (by step). Traces of other runs are kept
 /// apart and in their order.
@@ -163,7 +166,9 @@ pub fn join_segments(traces: Vec<TraceData>) -> Vec<TraceData> {
         let mut cur = run.remove(0);
         for next in run {
             let last = cur.obs.last().map_or(0, |o| o.step);
-            if cur.scene_hash.is_empty() || next.obs[0].step > last {
+            let every = cur.spec.output.observe_every.max(1);
+            let next_grid = last - last % every + every;
+            if cur.scene_hash.is_empty() || next.obs[0].step > next_grid {
                 out.push(std::mem::replace(&mut cur, next));
                 continue;
             }
