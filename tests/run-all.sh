@@ -25,14 +25,17 @@ step "core alone for thumbv7em (no std can leak in)"
 cargo build -p sdpd --locked --target thumbv7em-none-eabihf
 cargo build -p sdpd --locked --target thumbv7em-none-eabihf --features micromath
 
-step "workspace tests, f64 (release: the physics tests need it)"
-cargo test --workspace --release --locked
+# The tests build with the `checks` profile (Cargo.toml): optimised as the physics
+# tests need, without the release build's link-time optimisation, in a third of its
+# compile time; the suites below build and check the release binaries themselves.
+step "workspace tests, f64 (profile checks)"
+cargo test --workspace --profile checks --locked
 
 step "core and validation tests, f32"
-cargo test --release --locked -p sdpd -p sdpd-tests --features f32
+cargo test --profile checks --locked -p sdpd -p sdpd-tests --features f32
 
 step "core and validation tests, f32 + micromath"
-cargo test --release --locked -p sdpd -p sdpd-tests --features micromath
+cargo test --profile checks --locked -p sdpd -p sdpd-tests --features micromath
 
 for suite in tests/ci/suite-*.sh; do
   [ -e "$suite" ] || continue

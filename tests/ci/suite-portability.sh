@@ -119,7 +119,7 @@ for b in "${backends[@]}"; do
   if [ "$b" = f64 ]; then pkgs=(--workspace); else pkgs=(-p sdpd -p sdpd-tests); fi
   # shellcheck disable=SC2086
   ok=1
-  cargo test --release --locked -q "${pkgs[@]}" --test golden $sdf -- --nocapture \
+  cargo test --profile checks --locked -q "${pkgs[@]}" --test golden $sdf -- --nocapture \
     >"$log" 2>&1 || ok=0
   record x86_64 "$b" "$log"
   # Minting follows a deliberate change: the committed constant is expected to

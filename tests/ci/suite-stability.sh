@@ -9,10 +9,10 @@ cases=${STABILITY_FUZZ_CASES:-1000}
 parser_cases=${SCENE_FUZZ_CASES:-5000}
 
 echo "-- stability map, smoke"
-cargo run --locked --release -q -p sdpd-examples --example stability -- --smoke --threads 2 > /dev/null
+cargo run --locked --profile checks -q -p sdpd-examples --example stability -- --smoke --threads 2 > /dev/null
 
 echo "-- random scenes, $cases cases per property"
-PROPTEST_CASES=$cases cargo test --locked --release -q -p sdpd-tests --test random_scenes
+PROPTEST_CASES=$cases cargo test --locked --profile checks -q -p sdpd-tests --test random_scenes
 
 echo "-- scene parser, $parser_cases cases per property"
-SDPD_FUZZ_CASES=$parser_cases cargo test --locked --release -q -p sdpd-cli --test scene_fuzz
+SDPD_FUZZ_CASES=$parser_cases cargo test --locked --profile checks -q -p sdpd-cli --test scene_fuzz
