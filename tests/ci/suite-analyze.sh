@@ -148,6 +148,42 @@ for k in ("nu_rg", "nu_d", "nu_tau_z", "tau_p_exponent"):
 print("   campaign: 4 runs joined from their segments; paper-results.json written")
 PY
 
+echo "-- a campaign stopped with TERM keeps one checkpoint a run and logs its segments"
+term="$work/campaign-term"
+cp -r "$camp" "$term"
+rm -rf "$term/analysis"
+sed -i 's/ 2000 / 40000 /' "$term/plan.txt"
+logged=$(wc -l < "$term/segments.log")
+# In a session of its own, as a campaign runs in the background; the signal goes
+# to the whole group, as `kill -TERM -- -PGID` sends it.
+setsid bash -c 'SDPD="$1" SEG=20000 CKPT=100 JOBS=2 exec bash examples/paper/single-chain-campaign.sh run "$2"' \
+  _ "$sdpd" "$term" > "$work/term.log" 2>&1 &
+pid=
+for _ in $(seq 200); do
+  pid=$(pgrep -f "resume $term/runs/" | head -n 1 || true)
+  [ -n "$pid" ] && break
+  sleep 0.05
+done
+[ -n "$pid" ] || { echo "no segment of the stopped campaign started" >&2; cat "$work/term.log" >&2; exit 1; }
+pg=$(ps -o pgid= -p "$pid" | tr -d ' ')
+sleep 0.5
+kill -TERM -- "-$pg"
+for _ in $(seq 600); do pgrep -g "$pg" > /dev/null || break; sleep 0.1; done
+! pgrep -g "$pg" > /dev/null || { echo "the stopped campaign did not end" >&2; exit 1; }
+grep -q "^stopped: run again to continue" "$work/term.log" || { cat "$work/term.log" >&2; exit 1; }
+stopped=$(grep -c "(exit 130)" "$work/term.log" || true)
+[ "$stopped" -ge 1 ] || { echo "no segment stopped by the signal" >&2; cat "$work/term.log" >&2; exit 1; }
+# Every stopped segment has its line in segments.log, and every run keeps its
+# newest checkpoint only (none of the older ones, no .ckpt.prev).
+[ "$(wc -l < "$term/segments.log")" = $((logged + stopped)) ] \
+  || { echo "segments.log lacks the stopped segments" >&2; tail -n 4 "$term/segments.log" >&2; exit 1; }
+for rd in "$term"/runs/*/; do
+  n=$(find "$rd" -maxdepth 1 \( -name 'seg-*.ckpt' -o -name 'seg-*.ckpt.prev' \) | wc -l)
+  [ "$n" = 1 ] || { echo "$rd keeps $n checkpoints after the stop:" >&2; ls "$rd" >&2; exit 1; }
+done
+SDPD="$sdpd" bash examples/paper/single-chain-campaign.sh status "$term" | grep -q "runs not finished: 5"
+echo "   $stopped segments stopped by TERM, each logged, one checkpoint a run"
+
 echo "-- the reverse-Poiseuille campaign, quick: joined segments give the whole run's flow"
 SDPD="$sdpd" bash examples/paper/rpf-campaign.sh quick "$work/rpf-camp" > /dev/null
 SDPD="$sdpd" bash examples/paper/rpf-campaign.sh status "$work/rpf-camp" | tail -n 1 | grep -q "runs not finished: 0"
