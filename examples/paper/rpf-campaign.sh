@@ -22,13 +22,11 @@ total_field=5
 group_field=7
 skip_default=0.2
 . "$(dirname "${BASH_SOURCE[0]}")/segments.sh"
+. "$(dirname "${BASH_SOURCE[0]}")/chains.sh"
 
 first_segment() {
-    local rd=$1 len=$2 scene=$4 beads=$5 frac=$6 box=$7 every=$9 count=0
-    if [ "$beads" -gt 0 ]; then
-        count=$(awk -v b="$box" -v n="$beads" -v f="$frac" \
-            'BEGIN { split(b, s, ","); printf "%d", s[1] * s[2] * s[3] * f / n }')
-    fi
+    local rd=$1 len=$2 scene=$4 beads=$5 frac=$6 box=$7 every=$9 count
+    count=$(chain_count "$box" "$beads" "$frac")
     "$sdpd" run "$scene" --steps "$len" --set "box.n=[$box]" --set "chains.count=$count" \
         --set output.stress=true --set "output.observe_every=$every" \
         --set output.frames_every=0 --set "output.checkpoint_every=$ckpt_every" \

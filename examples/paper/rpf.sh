@@ -16,21 +16,19 @@ size=${1:-quick}
 out=${2:-runs/rpf-$size}
 sdpd=${SDPD:-sdpd}
 case $size in
-quick) box=[9,73,9]; sites=5913; steps=16000; every=40; skip=0.5 ;;
-paper) box=[29,73,15]; sites=31755; steps=1000000; every=2500; skip=0.2 ;;
+quick) box=9,73,9; steps=16000; every=40; skip=0.5 ;;
+paper) box=29,73,15; steps=1000000; every=2500; skip=0.2 ;;
 *) echo "usage: $0 quick|paper [OUT]" >&2; exit 2 ;;
 esac
 mkdir -p "$out"
+. "$(dirname "${BASH_SOURCE[0]}")/chains.sh"
 # scene, beads per chain, fraction of the sites in chains
 runs=("rpf-solvent 0 0" "melt-n25 25 1" "solution-50 25 0.5" "melt-n2 2 1" "melt-n5 5 1")
 pids=()
 for r in "${runs[@]}"; do
     read -r scene beads frac <<< "$r"
-    count=0
-    if [ "$beads" -gt 0 ]; then
-        count=$(awk -v s=$sites -v b=$beads -v f=$frac 'BEGIN { printf "%d", s * f / b }')
-    fi
-    "$sdpd" run "$scene" --steps $steps --set "box.n=$box" \
+    count=$(chain_count "$box" "$beads" "$frac")
+    "$sdpd" run "$scene" --steps $steps --set "box.n=[$box]" \
         --set chains.count=$count --set output.stress=true \
         --set output.observe_every=$every --set output.frames_every=0 \
         --set output.checkpoint_every=0 --out "$out/$scene.mcap" --overwrite -q &

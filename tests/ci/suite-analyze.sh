@@ -93,6 +93,22 @@ for s in examples/paper/*.sh; do
     echo "$s accepted a bad size" >&2; exit 1
   fi
 done
+echo "-- rpf.sh runs each scene with its chain count (a stand-in for sdpd logs the calls)"
+mkdir -p "$work/fake"
+cat > "$work/fake/sdpd" <<'SH'
+#!/usr/bin/env bash
+echo "$*" >> "$(dirname "$0")/calls"
+if [ "$1" = analyze ]; then echo '{}'; else
+  while [ $# -gt 0 ]; do [ "$1" = --out ] && : > "$2"; shift; done
+fi
+SH
+chmod +x "$work/fake/sdpd"
+SDPD="$work/fake/sdpd" JOBS=1 bash examples/paper/rpf.sh quick "$work/fake/rpf" > /dev/null
+for want in "rpf-solvent 0" "melt-n25 236" "solution-50 118" "melt-n2 2956" "melt-n5 1182"; do
+  read -r scene count <<< "$want"
+  grep -q "^run $scene .*box.n=\[9,73,9\] --set chains.count=$count " "$work/fake/calls" \
+    || { echo "rpf.sh: no run of $scene with $count chains" >&2; cat "$work/fake/calls" >&2; exit 1; }
+done
 echo "-- the chain-model scan, quick: bond statistics in every trace"
 SDPD="$sdpd" JOBS=2 bash examples/paper/chain-model-scan.sh quick "$work/scan" > /dev/null
 "$venv/bin/python" - "$work/scan/scan.json" <<'PY'
