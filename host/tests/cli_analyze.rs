@@ -36,6 +36,25 @@ fn chain_run(dir: &Path, steps: &str, out: &str) {
     ok(dir, &run);
 }
 
+/// Continue the run of checkpoint `ckpt` for `steps` into `out`.
+fn resume(dir: &Path, ckpt: &str, steps: &str, out: &str) {
+    ok(dir, &["resume", ckpt, "--steps", steps, "--out", out, "-q"]);
+}
+
+/// `joined`, the report of a run's segments, is one run that measures what
+/// `whole`, the report of the run in one piece, does: the same observations and
+/// the same values of each of the chain's `keys`.
+fn assert_joined_as_whole(joined: &Value, whole: &Value, path: &str, keys: &[&str]) {
+    let (tj, tw) = (&joined["traces"], &whole["traces"]);
+    assert_eq!(tj.as_array().unwrap().len(), 1, "{joined}");
+    assert_eq!(tj[0]["path"], path);
+    assert_eq!(tj[0]["observations"], tw[0]["observations"]);
+    assert_eq!(tj[0]["steps"], tw[0]["steps"]);
+    for key in keys {
+        assert_eq!(tj[0]["chain"][key], tw[0]["chain"][key], "{key}");
+    }
+}
+
 fn json(dir: &Path, args: &[&str]) -> Value {
     let out = ok(dir, args);
     serde_json::from_str(&out).unwrap_or_else(|e| panic!("not JSON ({e}):\n{out}"))
@@ -448,26 +467,15 @@ fn a_resumed_run_is_joined_to_the_run_it_continues() {
     let d = scratch();
     framed_run(d.path(), "400", "full.mcap", &[]);
     framed_run(d.path(), "160", "a.mcap", &[]);
-    ok(
-        d.path(),
-        &[
-            "resume", "a.ckpt", "--steps", "240", "--out", "b.mcap", "-q",
-        ],
-    );
+    resume(d.path(), "a.ckpt", "240", "b.mcap");
     let full = json(d.path(), &["analyze", "full.mcap", "--json", "--skip", "0"]);
     let joined = json(
         d.path(),
         &["analyze", "b.mcap", "a.mcap", "--json", "--skip", "0"],
     );
-    let (tf, tj) = (&full["traces"], &joined["traces"]);
-    assert_eq!(tj.as_array().unwrap().len(), 1, "{joined}");
-    assert_eq!(tj[0]["path"], "a.mcap + b.mcap");
-    assert_eq!(tj[0]["observations"], tf[0]["observations"]);
-    assert_eq!(tj[0]["steps"], tf[0]["steps"]);
     // Resume is bit-identical: the joined series are the uninterrupted run's.
-    for key in ["rg2", "re2", "c_g", "msd", "bonds"] {
-        assert_eq!(tj[0]["chain"][key], tf[0]["chain"][key], "{key}");
-    }
+    let keys = ["rg2", "re2", "c_g", "msd", "bonds"];
+    assert_joined_as_whole(&joined, &full, "a.mcap + b.mcap", &keys);
     // Its tables are named after the run's folder and first segment, so that the
     // segments of several runs (each a `seg-0.mcap`, ...) do not overwrite them.
     let (a, b) = (d.path().join("a.mcap"), d.path().join("b.mcap"));
@@ -498,30 +506,15 @@ fn a_resume_from_a_checkpoint_off_the_grid_joins_without_a_missing_step() {
     chain_run(d.path(), "161", "a.mcap");
     chain_run(d.path(), "162", "k.mcap");
     chain_run(d.path(), "166", "g.mcap");
-    ok(
-        d.path(),
-        &[
-            "resume", "k.ckpt", "--steps", "238", "--out", "b.mcap", "-q",
-        ],
-    );
-    ok(
-        d.path(),
-        &[
-            "resume", "g.ckpt", "--steps", "234", "--out", "c.mcap", "-q",
-        ],
-    );
+    resume(d.path(), "k.ckpt", "238", "b.mcap");
+    resume(d.path(), "g.ckpt", "234", "c.mcap");
     let full = json(d.path(), &["analyze", "full.mcap", "--json", "--skip", "0"]);
     let joined = json(
         d.path(),
         &["analyze", "a.mcap", "b.mcap", "--json", "--skip", "0"],
     );
-    let (tf, tj) = (&full["traces"], &joined["traces"]);
-    assert_eq!(tj.as_array().unwrap().len(), 1, "{joined}");
-    assert_eq!(tj[0]["path"], "a.mcap + b.mcap");
-    assert_eq!(tj[0]["observations"], tf[0]["observations"]);
-    for key in ["rg2", "re2", "c_g", "msd", "rouse"] {
-        assert_eq!(tj[0]["chain"][key], tf[0]["chain"][key], "{key}");
-    }
+    let keys = ["rg2", "re2", "c_g", "msd", "rouse"];
+    assert_joined_as_whole(&joined, &full, "a.mcap + b.mcap", &keys);
     let gap = json(
         d.path(),
         &["analyze", "a.mcap", "c.mcap", "--json", "--skip", "0"],
