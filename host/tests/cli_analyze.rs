@@ -60,6 +60,14 @@ fn json(dir: &Path, args: &[&str]) -> Value {
     serde_json::from_str(&out).unwrap_or_else(|e| panic!("not JSON ({e}):\n{out}"))
 }
 
+/// The JSON report of `traces` analysed whole (`--skip 0`).
+fn report(dir: &Path, traces: &[&str]) -> Value {
+    let mut args = vec!["analyze"];
+    args.extend(traces);
+    args.extend(["--json", "--skip", "0"]);
+    json(dir, &args)
+}
+
 fn f(v: &Value) -> f64 {
     v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
 }
@@ -68,7 +76,7 @@ fn f(v: &Value) -> f64 {
 fn single_chain_measurements_agree_with_the_trace() {
     let d = scratch();
     chain_run(d.path(), "400", "c.mcap");
-    let r = json(d.path(), &["analyze", "c.mcap", "--json", "--skip", "0"]);
+    let r = report(d.path(), &["c.mcap"]);
     let c = &r["traces"][0]["chain"];
     assert_eq!(c["beads"], 8);
     let data = sdpd_cli::analyze::data::read(&d.path().join("c.mcap")).unwrap();
@@ -404,7 +412,7 @@ fn framed_run(dir: &Path, steps: &str, out: &str, extra: &[&str]) {
 fn bond_statistics_and_kind_temperatures_agree_with_the_trace() {
     let d = scratch();
     framed_run(d.path(), "200", "c.mcap", &[]);
-    let r = json(d.path(), &["analyze", "c.mcap", "--json", "--skip", "0"]);
+    let r = report(d.path(), &["c.mcap"]);
     let t = &r["traces"][0];
     let b = &t["chain"]["bonds"];
     let data = sdpd_cli::analyze::data::read(&d.path().join("c.mcap")).unwrap();
@@ -468,11 +476,8 @@ fn a_resumed_run_is_joined_to_the_run_it_continues() {
     framed_run(d.path(), "400", "full.mcap", &[]);
     framed_run(d.path(), "160", "a.mcap", &[]);
     resume(d.path(), "a.ckpt", "240", "b.mcap");
-    let full = json(d.path(), &["analyze", "full.mcap", "--json", "--skip", "0"]);
-    let joined = json(
-        d.path(),
-        &["analyze", "b.mcap", "a.mcap", "--json", "--skip", "0"],
-    );
+    let full = report(d.path(), &["full.mcap"]);
+    let joined = report(d.path(), &["b.mcap", "a.mcap"]);
     // Resume is bit-identical: the joined series are the uninterrupted run's.
     let keys = ["rg2", "re2", "c_g", "msd", "bonds"];
     assert_joined_as_whole(&joined, &full, "a.mcap + b.mcap", &keys);
@@ -485,10 +490,7 @@ fn a_resumed_run_is_joined_to_the_run_it_continues() {
     assert!(d.path().join(format!("t/{folder}-a-cg.csv")).exists());
     // Another seed is another run: kept apart.
     framed_run(d.path(), "160", "s.mcap", &["--seed", "9"]);
-    let two = json(
-        d.path(),
-        &["analyze", "a.mcap", "s.mcap", "--json", "--skip", "0"],
-    );
+    let two = report(d.path(), &["a.mcap", "s.mcap"]);
     assert_eq!(two["traces"].as_array().unwrap().len(), 2);
 }
 
@@ -508,17 +510,11 @@ fn a_resume_from_a_checkpoint_off_the_grid_joins_without_a_missing_step() {
     chain_run(d.path(), "166", "g.mcap");
     resume(d.path(), "k.ckpt", "238", "b.mcap");
     resume(d.path(), "g.ckpt", "234", "c.mcap");
-    let full = json(d.path(), &["analyze", "full.mcap", "--json", "--skip", "0"]);
-    let joined = json(
-        d.path(),
-        &["analyze", "a.mcap", "b.mcap", "--json", "--skip", "0"],
-    );
+    let full = report(d.path(), &["full.mcap"]);
+    let joined = report(d.path(), &["a.mcap", "b.mcap"]);
     let keys = ["rg2", "re2", "c_g", "msd", "rouse"];
     assert_joined_as_whole(&joined, &full, "a.mcap + b.mcap", &keys);
-    let gap = json(
-        d.path(),
-        &["analyze", "a.mcap", "c.mcap", "--json", "--skip", "0"],
-    );
+    let gap = report(d.path(), &["a.mcap", "c.mcap"]);
     assert_eq!(gap["traces"].as_array().unwrap().len(), 2, "{gap}");
 }
 
