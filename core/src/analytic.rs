@@ -4,6 +4,9 @@
 //! diffusion. Each formula is stated once, here; the tests, the analyses and the
 //! time-step limits call these.
 //!
+//! The ideal chain's structure factor is the reference of the `S(k)` exponent
+//! (the `analyze` window fit of a chain without excluded volume).
+//!
 //! Walled channels ([`crate::Walls`]): plane Poiseuille flow driven by a constant
 //! body force `g` along x between no-slip walls at `lo` and `hi`, plane Couette flow
 //! between walls moving at `u_lo` and `u_hi`, and their start-up from rest.
@@ -245,6 +248,28 @@ pub fn rpf_tau_xy(rho_g: f64, l: f64, y: f64) -> f64 {
 /// ```
 pub fn rpf_kappa(p: f64, vc: f64, rho_g: f64, q: f64) -> f64 {
     rho_g / math::pow_f64(vc * (1.0 + p) / (p * math::pow_f64(q, 1.0 + 1.0 / p)), p)
+}
+
+/// The static structure factor of the ideal (Gaussian) chain of `n >= 1` beads with
+/// rms bond `b`, at wave number `k`: `S(k) = (1/n) sum_ij exp(-k^2 b^2 |i - j| / 6)`
+/// (the discrete Debye function; `i = j` included), from `n` at `k = 0` to 1 as
+/// `k -> inf`, and `n (1 - k^2 Rg^2 / 3)` at small `k` with the ideal
+/// `Rg^2 = b^2 (n^2 - 1) / (6 n)`.
+///
+/// ```
+/// let s = |k| sdpd::analytic::ideal_chain_sk(k, 3, 1.0);
+/// let x = (-1.0f64 / 6.0).exp(); // k b = 1: one bond apart, x; two apart, x^2
+/// assert!((s(1.0) - (3.0 + 4.0 * x + 2.0 * x * x) / 3.0).abs() < 1e-15);
+/// assert_eq!(s(0.0), 3.0);
+/// ```
+pub fn ideal_chain_sk(k: f64, n: usize, b: f64) -> f64 {
+    let x = math::exp_f64(-(k * b) * (k * b) / 6.0);
+    let (mut sum, mut p) = (n as f64, 1.0);
+    for d in 1..n {
+        p *= x;
+        sum += 2.0 * (n - d) as f64 * p;
+    }
+    sum / n.max(1) as f64
 }
 
 /// The hydrodynamic finite-box correction of a diffusion coefficient `d_l`

@@ -94,6 +94,11 @@ def single_chain(report, k, r0):
         "nu_rg": nu_rg,
         "nu_sk": nu_sk,
         "nu_sk_by_n": sk,
+        # The same window fit of the ideal chain (nu = 1/2) at each length's N and
+        # <Rg^2>: at N <= 40 the window is the Guinier crossover, and nu_sk is read
+        # against this value rather than against 0.588.
+        "nu_sk_ideal_by_n": {str(g["beads"]): (g.get("nu_sk_ideal") or {}).get("value")
+                             for g in groups},
         "nu_d": nu_d,
         "nu_tau_z": nu_tau,
         "tau_p_exponent": est(sc.get("tau_p_exponent")),

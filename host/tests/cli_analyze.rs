@@ -123,6 +123,13 @@ fn single_chain_measurements_agree_with_the_trace() {
     // keep it higher (bonds of 0.35 dx, sinc(k b) = 0.4, give S = 2.0 for N = 8).
     assert!(f(&s[0]) < 8.0 && f(&s[0]) > f(&s[7]));
     assert!(f(&s[7]) > 0.8 && f(&s[7]) < 2.5, "{}", s[7]);
+    // The ideal chain's value of the window fit, at this N, Rg and wave numbers.
+    let ks: Vec<f64> = k.iter().map(f).collect();
+    let rg = f(&c["rg2"]["value"]).sqrt();
+    let ideal = sdpd_cli::analyze::estimate::nu_sk_ideal(&ks, 8, rg, f(&c["b"])).unwrap();
+    assert!(c["nu_sk"]["value"].is_number(), "{}", c["nu_sk"]);
+    assert_eq!(f(&c["nu_sk_ideal"]["value"]), ideal);
+    assert!(ideal > 1.0, "{ideal}");
     // The group of one trace is that trace.
     assert_eq!(r["groups"][0]["traces"], 1);
     assert_eq!(r["groups"][0]["rg2"]["value"], c["rg2"]["value"]);

@@ -1,6 +1,7 @@
 //! Warnings on a report whose numbers should not be read as results: a fitted
-//! Flory exponent outside its physical range, or seeds of one chain length that
-//! disagree beyond their errors.
+//! Flory exponent outside its physical range, an `S(k)` window that gives an
+//! ideal chain far from its 1/2, or seeds of one chain length that disagree
+//! beyond their errors.
 
 use super::estimate::Est;
 use super::measure::{ChainResult, Group, Scaling, TraceResult};
@@ -126,13 +127,39 @@ pub fn shear(t: &TraceResult) -> Option<String> {
     ))
 }
 
+/// The ideal chain's value of the `S(k)` window fit farther than this from 1/2
+/// means the window of that chain length measures the crossover, not the law.
+pub const SK_WINDOW_BIAS: f64 = 0.05;
+
+/// A warning when the `S(k)` window of `beads` per chain is biased: the ideal
+/// chain of the same `N` and `Rg` gives `ideal`, farther than [`SK_WINDOW_BIAS`]
+/// from its `nu` of 1/2, so the measured `nu` is read against `ideal`.
+pub fn sk_window(beads: u32, nu: Option<Est>, ideal: Option<Est>) -> Option<String> {
+    let (nu, ideal) = (nu?, ideal?.value);
+    if !nu.value.is_finite() || !ideal.is_finite() || (ideal - 0.5).abs() <= SK_WINDOW_BIAS {
+        return None;
+    }
+    let side = if nu.value < ideal {
+        "below it: swollen"
+    } else {
+        "above it: more compact than ideal"
+    };
+    Some(format!(
+        "N = {beads}: nu(S(k)) = {} on a window where the ideal chain of the same N and Rg (nu = 1/2) gives {ideal:.3}: at this length 1/Rg < k < 1/b lies in the Guinier crossover rather than in the power law, so the fit is no measurement of nu; read it against the ideal chain's value ({side})",
+        show(&nu)
+    ))
+}
+
 /// Every warning of a report.
 pub fn warnings(traces: &[TraceResult], groups: &[Group], scaling: &Scaling) -> Vec<String> {
     let mut w: Vec<String> = traces.iter().filter_map(shear).collect();
     w.extend(exponent("nu(Rg)", scaling.nu_rg));
     w.extend(exponent("nu(Re)", scaling.nu_re));
     for g in groups {
-        w.extend(exponent(&format!("N = {}: nu(S(k))", g.beads), g.nu_sk));
+        w.extend(
+            sk_window(g.beads, g.nu_sk, g.nu_sk_ideal)
+                .or_else(|| exponent(&format!("N = {}: nu(S(k))", g.beads), g.nu_sk)),
+        );
     }
     type Pick = fn(&ChainResult) -> Option<Est>;
     let quantities: [(&str, Pick); 5] = [
@@ -176,6 +203,29 @@ mod tests {
             .is_none()
         );
         assert!(exponent("nu(Rg)", None).is_none());
+    }
+
+    #[test]
+    fn a_biased_sk_window_warns_against_the_ideal_chain() {
+        let nu = Some(Est::new(1.09, 0.03, Method::Runs(4)));
+        let ideal = Some(Est::bare(1.15));
+        let w = sk_window(20, nu, ideal).expect("warns");
+        assert!(w.starts_with("N = 20: nu(S(k)) = 1.090 +- 0.03 on a window where the ideal chain of the same N and Rg (nu = 1/2) gives 1.150"), "{w}");
+        assert!(w.contains("(below it: swollen)"), "{w}");
+        let above = sk_window(20, Some(Est::new(1.2, 0.03, Method::Runs(4))), ideal).unwrap();
+        assert!(above.contains("(above it: more compact"), "{above}");
+        // A window that gives an ideal chain its 1/2 within the bias: no warning,
+        // nor without the reference or the value.
+        assert!(
+            sk_window(
+                400,
+                Some(Est::new(0.6, 0.02, Method::Runs(4))),
+                Some(Est::bare(0.54))
+            )
+            .is_none()
+        );
+        assert!(sk_window(20, nu, None).is_none());
+        assert!(sk_window(20, None, ideal).is_none());
     }
 
     #[test]

@@ -189,6 +189,25 @@ pub fn nu_from_sk(k: &[f64], s: &[f64], rg: f64, b: f64) -> Option<(Est, Line)> 
     Some((Est::new(-1.0 / sl, err, Method::CorrelatedFit(l.n)), l))
 }
 
+/// What [`nu_from_sk`] gives for the ideal chain of `n` beads with the radius of
+/// gyration `rg` (bond `sqrt(6 n rg^2 / (n^2 - 1))`), at the same wave numbers `k`
+/// and on the same window (`1/rg < k < 1/b`): the window's value for a chain whose
+/// `nu` is 1/2. On a window near `k rg ~ 1` the fit measures the Guinier crossover
+/// rather than a power law (an ideal chain gives about 1.46 at `n = 10`, 1.11 at
+/// 20, 0.90 at 40, 0.60 at 1000), so a measured value is read against this one.
+pub fn nu_sk_ideal(k: &[f64], n: u32, rg: f64, b: f64) -> Option<f64> {
+    if n < 2 {
+        return None;
+    }
+    let nf = n as f64;
+    let bond = (6.0 * nf * rg * rg / (nf * nf - 1.0)).sqrt();
+    let s: Vec<f64> = k
+        .iter()
+        .map(|&q| sdpd::analytic::ideal_chain_sk(q, n as usize, bond))
+        .collect();
+    nu_from_sk(k, &s, rg, b).map(|(e, _)| e.value)
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::rng::Rng;
@@ -234,6 +253,40 @@ mod tests {
         let (nu, line) = nu_from_sk(&k, &s, 5.0, 1.0).unwrap();
         assert!((nu.value - 0.6).abs() < 1e-9, "{nu:?}");
         assert!(line.n >= 10);
+    }
+
+    /// The ideal chain's `S(k)` follows Guinier's law at small `k` with the ideal
+    /// `Rg`; its window fit, the reference of a measured `nu` from `S(k)`, is the
+    /// fit of the chain with the same `Rg` (whatever bond that takes), falls
+    /// towards 1/2 as the chain grows and lies far above it at the campaign's
+    /// lengths (the bounds hold the values of an independent calculation on 12
+    /// log-spaced wave numbers of the window: 1.46, 1.11, 0.90, 0.60).
+    #[test]
+    fn the_ideal_chain_reference_of_the_sk_window() {
+        let sk = sdpd::analytic::ideal_chain_sk;
+        let rg_of = |n: u32, b: f64| {
+            let n = n as f64;
+            (b * b * (n * n - 1.0) / (6.0 * n)).sqrt()
+        };
+        for n in [10u32, 20, 40] {
+            let (b, q) = (1.3, 1e-3);
+            let g = (1.0 - sk(q, n as usize, b) / n as f64) / (q * q);
+            let rg = rg_of(n, b);
+            assert!((g / (rg * rg / 3.0) - 1.0).abs() < 1e-4, "n {n}: {g}");
+        }
+        let k: Vec<f64> = (0..400).map(|i| 0.01 * 1.02f64.powi_free(i)).collect();
+        let nu = |n: u32| nu_sk_ideal(&k, n, rg_of(n, 1.0), 1.0).unwrap();
+        let (n10, n20, n40, n1000) = (nu(10), nu(20), nu(40), nu(1000));
+        assert!(n10 > 1.35 && n10 < 1.6, "{n10}");
+        assert!(n20 > 1.0 && n20 < 1.25, "{n20}");
+        assert!(n40 > 0.8 && n40 < 1.0, "{n40}");
+        assert!(n1000 > 0.55 && n1000 < 0.65, "{n1000}");
+        // The reference of a chain of bond 1.2 (its Rg) is that chain's own fit.
+        let s: Vec<f64> = k.iter().map(|&q| sk(q, 20, 1.2)).collect();
+        let own = nu_from_sk(&k, &s, rg_of(20, 1.2), 1.0).unwrap().0.value;
+        let reference = nu_sk_ideal(&k, 20, rg_of(20, 1.2), 1.0).unwrap();
+        assert!((own - reference).abs() < 1e-12, "{own} {reference}");
+        assert!(nu_sk_ideal(&k, 1, 1.0, 1.0).is_none());
     }
 
     /// The error of a weighted power-law exponent is its statistical error: the

@@ -15,7 +15,8 @@ pub mod series;
 pub mod split;
 
 pub use fit::{
-    Line, linear_fit, nu_from_size, nu_from_sk, power_law, weighted_fit, weighted_power_law,
+    Line, linear_fit, nu_from_size, nu_from_sk, nu_sk_ideal, power_law, weighted_fit,
+    weighted_power_law,
 };
 pub use method::Method;
 pub use profile::{Rheo, RpfFit, peaks, rheology, rpf_fit, rpf_shape, shear_rate};

@@ -43,6 +43,10 @@ pub struct ChainResult {
     /// `nu` from the `S(k)` slope on `1/Rg < k < 1/b` (`b` = rms bond length),
     /// its error the scatter over chain groups or time blocks.
     pub nu_sk: Option<Est>,
+    /// The same window fit of the ideal chain with this `N` and `<Rg^2>` at the
+    /// same wave numbers ([`est::nu_sk_ideal`]): what `nu_sk` would be without
+    /// any swelling (a reference, without an error).
+    pub nu_sk_ideal: Option<Est>,
     /// Bond length `b` of the `S(k)` window `k < 1/b`: `sqrt(<Re^2> / (N - 1))`,
     /// the rms bond length of an ideal chain of this size (an overestimate for a
     /// swollen chain, so the window errs on the narrow side).
@@ -269,6 +273,7 @@ pub(super) fn chains(t: &TraceData, obs: &[&Obs], dt_obs: f64, skip: f64) -> Cha
     let mut k = Vec::new();
     let mut s_k = Vec::new();
     let mut nu_sk = None;
+    let mut nu_sk_ideal = None;
     // Bond length of the S(k) window: the rms bond length of an ideal chain with
     // this <Re^2>; for a swollen chain it is an overestimate (a narrower window).
     let nb = spec.lattice.beads.saturating_sub(1).max(1) as f64;
@@ -308,6 +313,9 @@ pub(super) fn chains(t: &TraceData, obs: &[&Obs], dt_obs: f64, skip: f64) -> Cha
                 est::nu_from_sk(&ks, &part(chains, r), rg, b).map(|x| x.0.value)
             })
         });
+        if nu_sk.is_some() {
+            nu_sk_ideal = est::nu_sk_ideal(&ks, spec.lattice.beads, rg, b).map(Est::bare);
+        }
         k = ks;
     }
     let bonds = bonds(t, skip);
@@ -336,6 +344,7 @@ pub(super) fn chains(t: &TraceData, obs: &[&Obs], dt_obs: f64, skip: f64) -> Cha
         k,
         s_k,
         nu_sk,
+        nu_sk_ideal,
         b,
         fene_k: cfg.fene.k as f64,
         fene_r0: cfg.fene.r0 as f64,

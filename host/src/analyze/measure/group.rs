@@ -24,6 +24,9 @@ pub struct Group {
     pub d_inf: Option<Est>,
     /// `nu` from `S(k)`.
     pub nu_sk: Option<Est>,
+    /// The ideal chain's value of the `S(k)` window fit at the runs' `N` and
+    /// `<Rg^2>` ([`ChainResult::nu_sk_ideal`]).
+    pub nu_sk_ideal: Option<Est>,
     /// `(p, <X_p^2>, tau_p)` per mode.
     pub rouse: Vec<(usize, Est, Option<Est>)>,
 }
@@ -87,6 +90,7 @@ pub fn groups(results: &[TraceResult]) -> Vec<Group> {
                 d: pick(&|c| c.d_l),
                 d_inf: pick(&|c| c.d_inf),
                 nu_sk: pick(&|c| c.nu_sk),
+                nu_sk_ideal: pick(&|c| c.nu_sk_ideal),
                 rouse,
             }
         })

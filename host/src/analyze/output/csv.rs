@@ -12,7 +12,7 @@ use std::path::Path;
 pub fn write_csv(r: &Report, dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).input(format!("--csv {}: cannot create", dir.display()))?;
     let mut g = String::from(
-        "beads,traces,rg2,rg2_err,re2,re2_err,tau_g,tau_g_err,d,d_err,d_inf,d_inf_err,nu_sk,nu_sk_err\n",
+        "beads,traces,rg2,rg2_err,re2,re2_err,tau_g,tau_g_err,d,d_err,d_inf,d_inf_err,nu_sk,nu_sk_err,nu_sk_ideal\n",
     );
     let o = |x: &Option<Est>| match x {
         Some(x) => format!("{},{}", num(x.value), num(x.err)),
@@ -21,7 +21,7 @@ pub fn write_csv(r: &Report, dir: &Path) -> Result<()> {
     for gr in &r.groups {
         let _ = writeln!(
             g,
-            "{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{}",
             gr.beads,
             gr.traces,
             o(&Some(gr.rg2)),
@@ -29,7 +29,8 @@ pub fn write_csv(r: &Report, dir: &Path) -> Result<()> {
             o(&gr.tau_g),
             o(&gr.d),
             o(&gr.d_inf),
-            o(&gr.nu_sk)
+            o(&gr.nu_sk),
+            gr.nu_sk_ideal.map(|x| num(x.value)).unwrap_or_default()
         );
     }
     write(dir, "groups.csv", &g)?;

@@ -74,9 +74,16 @@ pub fn summary(r: &Report) -> String {
             if !c.k.is_empty() {
                 let _ = writeln!(
                     s,
-                    "  S(k) at {} wave numbers: nu (1/Rg < k < 1/b) = {}",
+                    "  S(k) at {} wave numbers: nu (1/Rg < k < 1/b) = {}{}",
                     c.k.len(),
-                    oe(&c.nu_sk)
+                    oe(&c.nu_sk),
+                    match &c.nu_sk_ideal {
+                        Some(i) => format!(
+                            " (an ideal chain of this N and Rg, nu = 1/2, gives {:.4e} on the same window)",
+                            i.value
+                        ),
+                        None => String::new(),
+                    }
                 );
             }
         }
