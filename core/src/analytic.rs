@@ -263,13 +263,16 @@ pub fn rpf_kappa(p: f64, vc: f64, rho_g: f64, q: f64) -> f64 {
 /// assert_eq!(s(0.0), 3.0);
 /// ```
 pub fn ideal_chain_sk(k: f64, n: usize, b: f64) -> f64 {
+    if n == 0 {
+        return 0.0;
+    }
     let x = math::exp_f64(-(k * b) * (k * b) / 6.0);
     let (mut sum, mut p) = (n as f64, 1.0);
     for d in 1..n {
         p *= x;
         sum += 2.0 * (n - d) as f64 * p;
     }
-    sum / n.max(1) as f64
+    sum / n as f64
 }
 
 /// The hydrodynamic finite-box correction of a diffusion coefficient `d_l`
