@@ -250,11 +250,27 @@ pub fn rpf_kappa(p: f64, vc: f64, rho_g: f64, q: f64) -> f64 {
     rho_g / math::pow_f64(vc * (1.0 + p) / (p * math::pow_f64(q, 1.0 + 1.0 / p)), p)
 }
 
+/// The mean-square radius of gyration of the ideal chain of `n >= 1` beads whose
+/// bonds have the mean square `b2`: `Rg^2 = b2 (n^2 - 1) / (6 n)`, from
+/// `Rg^2 = (1/n^2) sum_{i<j} <r_ij^2>` with `<r_ij^2> = b2 |i - j|` (0 for one bead).
+///
+/// ```
+/// let n = 7;
+/// let pairs: usize = (1..n).map(|d| (n - d) * d).sum(); // sum over i < j of |i - j|
+/// let direct = 1.7 * pairs as f64 / (n * n) as f64;
+/// assert!((sdpd::analytic::ideal_chain_rg2(n, 1.7) / direct - 1.0).abs() < 1e-15);
+/// assert_eq!(sdpd::analytic::ideal_chain_rg2(1, 1.7), 0.0);
+/// ```
+pub fn ideal_chain_rg2(n: usize, b2: f64) -> f64 {
+    let n = n as f64;
+    b2 * (n * n - 1.0) / (6.0 * n)
+}
+
 /// The static structure factor of the ideal (Gaussian) chain of `n >= 1` beads with
 /// rms bond `b`, at wave number `k`: `S(k) = (1/n) sum_ij exp(-k^2 b^2 |i - j| / 6)`
 /// (the discrete Debye function; `i = j` included), from `n` at `k = 0` to 1 as
-/// `k -> inf`, and `n (1 - k^2 Rg^2 / 3)` at small `k` with the ideal
-/// `Rg^2 = b^2 (n^2 - 1) / (6 n)`.
+/// `k -> inf`, and `n (1 - k^2 Rg^2 / 3)` at small `k` with the ideal `Rg^2`
+/// ([`ideal_chain_rg2`]).
 ///
 /// ```
 /// let s = |k| sdpd::analytic::ideal_chain_sk(k, 3, 1.0);

@@ -190,7 +190,7 @@ pub fn nu_from_sk(k: &[f64], s: &[f64], rg: f64, b: f64) -> Option<(Est, Line)> 
 }
 
 /// What [`nu_from_sk`] gives for the ideal chain of `n` beads with the radius of
-/// gyration `rg` (bond `sqrt(6 n rg^2 / (n^2 - 1))`), at the same wave numbers `k`
+/// gyration `rg` (the bond that gives it that `Rg^2`), at the same wave numbers `k`
 /// and on the same window (`1/rg < k < 1/b`): the window's value for a chain whose
 /// `nu` is 1/2. On a window near `k rg ~ 1` the fit measures the Guinier crossover
 /// rather than a power law (an ideal chain gives about 1.46 at `n = 10`, 1.11 at
@@ -199,8 +199,7 @@ pub fn nu_sk_ideal(k: &[f64], n: u32, rg: f64, b: f64) -> Option<f64> {
     if n < 2 {
         return None;
     }
-    let nf = n as f64;
-    let bond = (6.0 * nf * rg * rg / (nf * nf - 1.0)).sqrt();
+    let bond = (rg * rg / sdpd::analytic::ideal_chain_rg2(n as usize, 1.0)).sqrt();
     let s: Vec<f64> = k
         .iter()
         .map(|&q| sdpd::analytic::ideal_chain_sk(q, n as usize, bond))
@@ -264,10 +263,7 @@ mod tests {
     #[test]
     fn the_ideal_chain_reference_of_the_sk_window() {
         let sk = sdpd::analytic::ideal_chain_sk;
-        let rg_of = |n: u32, b: f64| {
-            let n = n as f64;
-            (b * b * (n * n - 1.0) / (6.0 * n)).sqrt()
-        };
+        let rg_of = |n: u32, b: f64| sdpd::analytic::ideal_chain_rg2(n as usize, b * b).sqrt();
         for n in [10u32, 20, 40] {
             let (b, q) = (1.3, 1e-3);
             let g = (1.0 - sk(q, n as usize, b) / n as f64) / (q * q);

@@ -320,9 +320,9 @@ pub(super) fn chains(t: &TraceData, obs: &[&Obs], dt_obs: f64, skip: f64) -> Cha
     }
     let bonds = bonds(t, skip);
     let swelling = bonds.as_ref().and_then(|b| {
-        let n = spec.lattice.beads as f64;
-        let ideal = b.rms.value * b.rms.value * (n * n - 1.0) / (6.0 * n);
-        (n > 1.0).then(|| {
+        let n = spec.lattice.beads as usize;
+        let ideal = sdpd::analytic::ideal_chain_rg2(n, b.rms.value * b.rms.value);
+        (n > 1).then(|| {
             let rel = (rg2.err / rg2.value).hypot(2.0 * b.rms.err / b.rms.value);
             let v = rg2.value / ideal;
             Est::new(v, v * rel, Method::Propagated)
