@@ -55,11 +55,6 @@ group_of() {
 
 # Advance the run of plan fields $@ by one segment.
 advance() {
-    # Each segment runs in a subshell of its own, which a plain TERM or INT would
-    # end before its clean-up below; trapped (not ignored) the signal still
-    # reaches the sdpd it starts, which stops after its step with a checkpoint,
-    # and the clean-up and the log line follow.
-    trap : INT TERM
     local f=("$@")
     local name=${f[0]} total=${f[$total_field]}
     local rd=$dir/runs/$name ck step ck2 step2
@@ -129,7 +124,11 @@ run_all() {
         local pids=() line f
         while read -r line; do
             read -r -a f <<< "$line"
-            advance "${f[@]}" &
+            # Each segment runs in a subshell of its own, which a plain TERM or
+            # INT would end before advance's clean-up; trapped (not ignored) the
+            # signal still reaches the sdpd it starts, which stops after its step
+            # with a checkpoint, and the clean-up and the log line follow.
+            { trap : INT TERM; advance "${f[@]}"; } &
             pids+=($!)
         done <<< "$turn"
         local ok=1 rc p
