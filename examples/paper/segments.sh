@@ -10,7 +10,8 @@
 #   describe FIELDS...              the run's label in `status`
 # Per run, runs/<name>/seg-<first step>.mcap (one trace a segment) and the latest
 # checkpoint. A run advances by one segment of SEG steps (default 20000) per turn,
-# in the plan's order (by key, the least advanced of a key first), JOBS at a time
+# in the plan's order (a key ranks by its first unfinished line; the least advanced
+# of a key first: `next_turn`), JOBS at a time
 # (default 2); each segment resumes the latest checkpoint (`sdpd resume` is
 # bit-identical), so a killed campaign loses at most CKPT steps per run (default
 # 5000) and `run` goes on where it stopped. Ctrl-C, or `kill -TERM -- -PGID` (the
@@ -98,6 +99,24 @@ status() {
     echo "runs not finished: $left"
 }
 
+# The plan lines of the next turn's runs (at most JOBS). The plan's order is the
+# priority: a key's runs rank by the key's first unfinished line (so runs
+# appended for a key whose earlier runs are finished come after the keys above
+# them); among the runs of one key, the least advanced first, so that their
+# seeds move together.
+next_turn() {
+    local i=0 line f ck step
+    while read -r line; do
+        i=$((i + 1))
+        read -r -a f <<< "$line"
+        read -r ck step <<< "$(latest "${f[0]}")"
+        if [ "$step" -lt "${f[$total_field]}" ]; then
+            echo "$(turn_key "${f[@]}"):$(group_of "${f[@]}") $i $(( 1000000 * step / f[total_field] )) $line"
+        fi
+    done < <(plan) | awk '{ if (!($1 in first)) first[$1] = $2; print first[$1], $3, $0 }' \
+        | sort -n -k1,1 -k2,2 | awk -v j="$jobs" 'NR <= j' | cut -d' ' -f6-
+}
+
 run_all() {
     # Ctrl-C in the terminal, or `kill -TERM -- -PGID` (a job started in the
     # background of a script ignores SIGINT), reaches every running sdpd once, and
@@ -107,19 +126,8 @@ run_all() {
     local stop=0
     trap 'stop=1' INT TERM
     while [ "$stop" = 0 ]; do
-        # The plan's order is the priority (the first key's runs are complete
-        # first); among the runs of one key, the least advanced first, so that
-        # their seeds move together.
         local turn
-        turn=$(local i=0 line f ck step; while read -r line; do
-            i=$((i + 1))
-            read -r -a f <<< "$line"
-            read -r ck step <<< "$(latest "${f[0]}")"
-            if [ "$step" -lt "${f[$total_field]}" ]; then
-                echo "$(turn_key "${f[@]}"):$(group_of "${f[@]}") $i $(( 1000000 * step / f[total_field] )) $line"
-            fi
-        done < <(plan) | awk '{ if (!($1 in first)) first[$1] = $2; print first[$1], $3, $0 }' \
-            | sort -n -k1,1 -k2,2 | awk -v j="$jobs" 'NR <= j' | cut -d' ' -f6-)
+        turn=$(next_turn)
         [ -n "$turn" ] || { echo "campaign complete"; break; }
         local pids=() line f
         while read -r line; do

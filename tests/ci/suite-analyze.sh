@@ -164,6 +164,38 @@ for k in ("nu_rg", "nu_d", "nu_tau_z", "tau_p_exponent"):
 print("   campaign: 4 runs joined from their segments; paper-results.json written")
 PY
 
+echo "-- a campaign's turn: the plan's order by each key's first unfinished line"
+turns="$work/campaign-turns"
+mkdir -p "$turns"
+cat > "$turns/plan.txt" <<'PLAN'
+# name  N  seed  L  steps  observe  group
+a-s1    4  1     9  100    10
+a-s2    4  2     9  100    10
+b-s1    8  1     9  100    10
+b-s2    8  2     9  100    10
+a-s3    4  3     9  100    10
+a-s4    4  4     9  100    10
+c-box   4  1     10 100    10       box
+PLAN
+# A checkpoint's step is the u64 at byte 24: files with that field only.
+fake_ckpt() { mkdir -p "$turns/runs/$1"; "$venv/bin/python" -c \
+  'import struct, sys; open(sys.argv[1], "wb").write(bytes(24) + struct.pack("<Q", int(sys.argv[2])))' \
+  "$turns/runs/$1/seg-$2.ckpt" "$2"; }
+fake_ckpt a-s1 100; fake_ckpt a-s2 100; fake_ckpt b-s1 40; fake_ckpt b-s2 20; fake_ckpt a-s4 10
+turn() { # $1: JOBS; prints the names of the next turn's runs on one line
+  (JOBS=$1 SDPD="$sdpd"; dir=$turns; total_field=4; group_field=6
+   . examples/paper/segments.sh; turn_key() { echo "$2"; }; next_turn) | awk '{ printf "%s ", $1 }'
+}
+# N = 4's first unfinished line (a-s3) comes after N = 8's: N = 8 first, its least
+# advanced seed first; then N = 4's, the least advanced first; the box group last.
+[ "$(turn 2)" = "b-s2 b-s1 " ] || { echo "turn of 2: $(turn 2)" >&2; exit 1; }
+[ "$(turn 5)" = "b-s2 b-s1 a-s3 a-s4 c-box " ] || { echo "turn of 5: $(turn 5)" >&2; exit 1; }
+fake_ckpt b-s2 100
+[ "$(turn 2)" = "b-s1 a-s3 " ] || { echo "turn with b-s2 done: $(turn 2)" >&2; exit 1; }
+fake_ckpt b-s1 100
+[ "$(turn 2)" = "a-s3 a-s4 " ] || { echo "turn with N = 8 done: $(turn 2)" >&2; exit 1; }
+echo "   runs appended to a finished key's plan wait for the keys above them"
+
 echo "-- a campaign stopped with TERM keeps one checkpoint a run and logs its segments"
 term="$work/campaign-term"
 cp -r "$camp" "$term"
