@@ -5,6 +5,7 @@
 #
 #   examples/paper/rpf-campaign.sh run [DIR]       # advance every run, segment by segment
 #   examples/paper/rpf-campaign.sh status [DIR]    # each run's step against its length
+#   examples/paper/rpf-campaign.sh turn [DIR]      # the plan lines of the runs `run` would advance next (JOBS of them)
 #   examples/paper/rpf-campaign.sh analyze [DIR]   # report.json, summary.txt, tables/, plots/ of the finished runs (PARTIAL=1: all)
 #   examples/paper/rpf-campaign.sh quick [DIR]     # a tiny campaign end to end (CI)
 #
@@ -38,6 +39,7 @@ describe() { printf '%-11s box %s' "$2" "$5"; }
 case $mode in
 run) run_all ;;
 status) status ;;
+turn) next_turn ;;
 analyze) analyze ;;
 quick)
     # The solvent and a melt on a small box, 3 segments each, and the solvent once
@@ -56,5 +58,5 @@ PLAN
     ckpt_every=0 first_segment "$dir/whole" 600 rpf-solvent rpf-solvent 0 0 9,18,9 600 20
     "$sdpd" analyze --skip "$skip_default" --json "$dir/whole/seg-0.mcap" > "$dir/whole/report.json"
     ;;
-*) echo "usage: $0 run|status|analyze|quick [DIR]" >&2; exit 2 ;;
+*) echo "usage: $0 run|status|turn|analyze|quick [DIR]" >&2; exit 2 ;;
 esac

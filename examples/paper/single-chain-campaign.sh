@@ -4,6 +4,7 @@
 #
 #   examples/paper/single-chain-campaign.sh run [DIR]       # advance every run, segment by segment
 #   examples/paper/single-chain-campaign.sh status [DIR]    # each run's step against its length
+#   examples/paper/single-chain-campaign.sh turn [DIR]      # the plan lines of the runs `run` would advance next (JOBS of them)
 #   examples/paper/single-chain-campaign.sh analyze [DIR]   # report.json, tables/, plots/ of the finished runs (PARTIAL=1: all)
 #   examples/paper/single-chain-campaign.sh quick [DIR]     # a tiny campaign end to end (CI)
 #
@@ -38,6 +39,7 @@ describe() { printf 'N = %-3s seed %-2s box %s^3' "$2" "$3" "$4"; }
 case $mode in
 run) run_all ;;
 status) status ;;
+turn) next_turn ;;
 analyze) analyze ;;
 quick)
     # Two lengths, two seeds and a box run, 3 segments each (tests/ci/suite-analyze.sh
@@ -55,5 +57,5 @@ PLAN
     status
     SKIP=0.1 analyze
     ;;
-*) echo "usage: $0 run|status|analyze|quick [DIR]" >&2; exit 2 ;;
+*) echo "usage: $0 run|status|turn|analyze|quick [DIR]" >&2; exit 2 ;;
 esac

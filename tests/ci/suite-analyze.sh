@@ -183,8 +183,7 @@ fake_ckpt() { mkdir -p "$turns/runs/$1"; "$venv/bin/python" -c \
   "$turns/runs/$1/seg-$2.ckpt" "$2"; }
 fake_ckpt a-s1 100; fake_ckpt a-s2 100; fake_ckpt b-s1 40; fake_ckpt b-s2 20; fake_ckpt a-s4 10
 turn() { # $1: JOBS; prints the names of the next turn's runs on one line
-  (JOBS=$1 SDPD="$sdpd"; dir=$turns; total_field=4; group_field=6
-   . examples/paper/segments.sh; turn_key() { echo "$2"; }; next_turn) | awk '{ printf "%s ", $1 }'
+  JOBS=$1 bash examples/paper/single-chain-campaign.sh turn "$turns" | awk '{ printf "%s ", $1 }'
 }
 # N = 4's first unfinished line (a-s3) comes after N = 8's: N = 8 first, its least
 # advanced seed first; then N = 4's, the least advanced first; the box group last.
